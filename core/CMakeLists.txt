@@ -1,0 +1,21 @@
+# glint_core: scenes, files and the tracers. No OpenGL here, so it builds, tests and
+# benchmarks on any machine.
+add_library(glint_core
+    src/ascii_ply.cpp
+    src/builtin_scenes.cpp
+    src/camera_rays.cpp
+    src/dacrt_reference.cpp
+    src/flat_scene.cpp
+    src/model_loader.cpp
+    src/model_stream.cpp
+    src/oracle.cpp
+    src/ray_file.cpp
+    src/scene.cpp
+)
+add_library(glint::core ALIAS glint_core)
+target_include_directories(glint_core PUBLIC include PRIVATE src)
+target_compile_definitions(glint_core PRIVATE
+    GLINT_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_link_libraries(glint_core
+    PUBLIC Eigen3::Eigen TBB::tbb
+    PRIVATE glint::flags assimp::assimp OpenSSL::Crypto)

@@ -1,0 +1,68 @@
+#pragma once
+// The ray-box filter of divide-and-conquer tracing, made conservative.
+//
+// A filter may keep a ray that misses a box (that only costs time) but must never drop a ray
+// whose Moeller-Trumbore test would report the closest hit inside it, or the tracer would
+// disagree with the oracle. The triangle test and the slab test round differently, so the box
+// is widened by a margin relative to the magnitudes involved (box coordinates and ray
+// origin): 2^-16 (about 128 float ulps) is far above the error of either test.
+
+#include <cmath>
+
+#include "glint/aabb.h"
+#include "glint/ray.h"
+
+namespace glint {
+
+inline constexpr float kBoxMarginRelative = 1.0f / 65536.0f;
+
+inline float max_abs(Vec3 a) {
+    const float x = std::fabs(a.x), y = std::fabs(a.y), z = std::fabs(a.z);
+    return x > y ? (x > z ? x : z) : (y > z ? y : z);
+}
+
+/// Per-ray values the slab test needs, computed once per ray.
+struct RaySlab {
+    Vec3 origin;
+    Vec3 inv_direction;  // finite: zero components are replaced by a tiny value of their sign
+    float tnear = 0;
+    float margin = 0;  // kBoxMarginRelative * max|origin|
+};
+
+inline float safe_inverse(float d) {
+    constexpr float kTiny = 1e-20f;  // 1/kTiny stays finite, so (lo - o) * inv is never NaN
+    if (std::fabs(d) < kTiny) d = std::signbit(d) ? -kTiny : kTiny;
+    return 1.0f / d;
+}
+
+inline RaySlab make_ray_slab(const Ray& r) {
+    return {r.origin,
+            {safe_inverse(r.direction.x), safe_inverse(r.direction.y),
+             safe_inverse(r.direction.z)},
+            r.tnear,
+            kBoxMarginRelative * max_abs(r.origin)};
+}
+
+/// The margin a box contributes: relative to its own coordinates.
+inline float box_margin(const Aabb& b) {
+    const float lo = max_abs(b.lo), hi = max_abs(b.hi);
+    return kBoxMarginRelative * (lo > hi ? lo : hi);
+}
+
+/// Does the ray pass through the box, widened by box_margin + the ray's margin, at some
+/// t in [tnear, tmax]? Conservative; never NaN.
+inline bool ray_overlaps_box(const RaySlab& r, const Aabb& b, float margin_of_box, float tmax) {
+    const float m = margin_of_box + r.margin;
+    float t_enter = r.tnear, t_exit = tmax;
+    for (int axis = 0; axis < 3; ++axis) {
+        const float t0 = (b.lo[axis] - m - r.origin[axis]) * r.inv_direction[axis];
+        const float t1 = (b.hi[axis] + m - r.origin[axis]) * r.inv_direction[axis];
+        const float lo = t0 < t1 ? t0 : t1;
+        const float hi = t0 < t1 ? t1 : t0;
+        t_enter = lo > t_enter ? lo : t_enter;
+        t_exit = hi < t_exit ? hi : t_exit;
+    }
+    return t_enter <= t_exit;
+}
+
+}  // namespace glint

@@ -1,0 +1,33 @@
+#pragma once
+// The two per-frame triangle arrays of the thesis (Figure 3): a compact one that the recursion
+// partitions, and a full one that leaves and shading read by id.
+
+#include <cstdint>
+
+#include "glint/aabb.h"
+#include "glint/vec.h"
+
+namespace glint {
+
+/// What the divide-and-conquer recursion moves around: 28 bytes.
+struct Triangle {
+    Aabb bounds;
+    std::uint32_t id = 0;
+
+    /// Twice the box centre along an axis: the split key (the factor 1/2 does not change order).
+    float centroid2(int axis) const { return bounds.lo[axis] + bounds.hi[axis]; }
+};
+static_assert(sizeof(Triangle) == 28, "Triangle: 24-byte box + 4-byte id");
+
+/// Everything needed to intersect and shade one triangle.
+struct FullTriangle {
+    Vec3 v0, v1, v2;     // world-space vertices
+    Vec3 e1, e2;         // v1 - v0, v2 - v0 (the intersection test uses these, not v1, v2)
+    Vec3 ng;             // e1 x e2, unnormalised geometric normal; zero for zero-area triangles
+    Vec3 n0, n1, n2;     // world-space vertex normals (unit length)
+    Vec2 uv0, uv1, uv2;  // texture coordinates
+    Vec3 centroid;       // (v0 + v1 + v2) / 3
+    std::uint32_t material = 0;
+};
+
+}  // namespace glint

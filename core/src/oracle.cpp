@@ -1,0 +1,30 @@
+#include "glint/oracle.h"
+
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+#include "glint/moller_trumbore.h"
+
+namespace glint {
+
+Hit trace_oracle_one(const FlatScene& scene, const Ray& ray) {
+    Hit best;
+    if (!ray_is_traceable(ray)) return best;
+    best.t = ray.tfar;
+    const auto n = static_cast<std::uint32_t>(scene.full.size());
+    for (std::uint32_t id = 0; id < n; ++id) {
+        intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear, scene.full[id], id, best);
+    }
+    if (!best.is_hit()) best = Hit{};
+    return best;
+}
+
+void trace_oracle(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits) {
+    if (hits.size() != rays.size()) throw std::invalid_argument("trace_oracle: size mismatch");
+    // Each ray is independent, so running them in parallel cannot change any answer.
+    tbb::parallel_for(std::size_t{0}, rays.size(),
+                      [&](std::size_t i) { hits[i] = trace_oracle_one(scene, rays[i]); });
+}
+
+}  // namespace glint

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(glint_test_support STATIC test_support.cpp)
+target_link_libraries(glint_test_support PUBLIC glint::core glint::flags GTest::gtest)
+target_compile_definitions(glint_test_support PRIVATE GLINT_EXE="$<TARGET_FILE:glint>")
+add_dependencies(glint_test_support glint)
+
+# Tests that need nothing but the build.
+add_executable(glint_tests
+    cli_test.cpp
+    intersect_test.cpp
+    model_loader_test.cpp
+    ray_file_test.cpp
+    scenes_test.cpp
+    tracer_oracle_test.cpp
+)
+target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
+gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Tests that need the Stanford dragons: a fixture fetches them first (idempotent).
+add_test(NAME fetch_models COMMAND ${PROJECT_SOURCE_DIR}/scripts/fetch-models)
+set_tests_properties(fetch_models PROPERTIES FIXTURES_SETUP dragons TIMEOUT 600)
+add_executable(glint_dragon_tests dragon_room_test.cpp)
+target_link_libraries(glint_dragon_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
+gtest_discover_tests(glint_dragon_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED dragons LABELS dragon TIMEOUT 1200)

@@ -1,0 +1,139 @@
+// The hit semantics of ray.h, one property at a time, through the oracle and the DACRT
+// reference (which must agree on every case).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "glint/dacrt.h"
+#include "glint/oracle.h"
+#include "test_support.h"
+
+namespace glint {
+namespace {
+
+using testing::make_flat;
+
+// A unit right triangle in the plane z = z0.
+std::array<Vec3, 3> tri_at(float z0) { return {Vec3{0, 0, z0}, Vec3{1, 0, z0}, Vec3{0, 1, z0}}; }
+
+Ray ray_along_z(Vec3 origin, float dz = 1.0f) {
+    Ray r;
+    r.origin = origin;
+    r.direction = {0, 0, dz};
+    return r;
+}
+
+// Traces one ray with both tracers and checks they agree.
+Hit trace_both(const FlatScene& flat, const Ray& ray) {
+    const Hit oracle = trace_oracle_one(flat, ray);
+    std::vector<Hit> hits(1);
+    trace_dacrt_reference(flat, std::span(&ray, 1), hits);
+    EXPECT_TRUE(testing::hits_identical(std::span(&oracle, 1), hits));
+    return oracle;
+}
+
+TEST(Intersect, BarycentricsReproduceTheHitPoint) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    const Hit h = trace_both(flat, ray_along_z({0.25f, 0.5f, 0}));
+    ASSERT_EQ(h.prim, 0u);
+    EXPECT_FLOAT_EQ(h.t, 2.0f);
+    // p = (1-u-v) v0 + u v1 + v v2 with v1 = (1,0), v2 = (0,1): u = x, v = y.
+    EXPECT_FLOAT_EQ(h.u, 0.25f);
+    EXPECT_FLOAT_EQ(h.v, 0.5f);
+}
+
+TEST(Intersect, TwoSided) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    EXPECT_EQ(trace_both(flat, ray_along_z({0.2f, 0.2f, 0}, 1)).prim, 0u);
+    EXPECT_EQ(trace_both(flat, ray_along_z({0.2f, 0.2f, 4}, -1)).prim, 0u);
+}
+
+TEST(Intersect, ClosestHitWins) {
+    const FlatScene flat = make_flat({tri_at(5), tri_at(3), tri_at(4)});
+    EXPECT_EQ(trace_both(flat, ray_along_z({0.2f, 0.2f, 0})).prim, 1u);
+    EXPECT_EQ(trace_both(flat, ray_along_z({0.2f, 0.2f, 10}, -1)).prim, 0u);
+}
+
+TEST(Intersect, EqualTGoesToTheSmallerId) {
+    // Three copies of the same triangle: whatever order the tracer visits them in, id 0 wins;
+    // with the first copy removed from reach by tfar nothing changes the rule.
+    const FlatScene flat = make_flat({tri_at(2), tri_at(2), tri_at(2)});
+    const Hit h = trace_both(flat, ray_along_z({0.2f, 0.2f, 0}));
+    EXPECT_EQ(h.prim, 0u);
+    // Two triangles sharing an edge: a ray through the edge hits both at the same t.
+    const FlatScene edge = make_flat({{Vec3{1, 0, 2}, Vec3{0, 1, 2}, Vec3{1, 1, 2}}, tri_at(2)});
+    EXPECT_EQ(trace_both(edge, ray_along_z({0.5f, 0.5f, 0})).prim, 0u);
+}
+
+TEST(Intersect, TnearAndTfarAreInclusive) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    Ray r = ray_along_z({0.2f, 0.2f, 0});
+    r.tfar = 2.0f;
+    EXPECT_EQ(trace_both(flat, r).prim, 0u);
+    r.tfar = std::nextafter(2.0f, 0.0f);
+    EXPECT_FALSE(trace_both(flat, r).is_hit());
+    r.tfar = kInfinity;
+    r.tnear = 2.0f;
+    EXPECT_EQ(trace_both(flat, r).prim, 0u);
+    r.tnear = std::nextafter(2.0f, 3.0f);
+    EXPECT_FALSE(trace_both(flat, r).is_hit());
+}
+
+TEST(Intersect, NegativeTnearReachesBehindTheOrigin) {
+    const FlatScene flat = make_flat({tri_at(-1)});
+    Ray r = ray_along_z({0.2f, 0.2f, 0});
+    EXPECT_FALSE(trace_both(flat, r).is_hit());
+    r.tnear = -5.0f;
+    const Hit h = trace_both(flat, r);
+    EXPECT_EQ(h.prim, 0u);
+    EXPECT_FLOAT_EQ(h.t, -1.0f);
+}
+
+TEST(Intersect, MissesAreCanonical) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    const Hit h = trace_both(flat, ray_along_z({5, 5, 0}));
+    EXPECT_EQ(h.prim, kMissPrim);
+    EXPECT_EQ(h.t, kInfinity);
+    EXPECT_EQ(h.u, 0.0f);
+    EXPECT_EQ(h.v, 0.0f);
+}
+
+TEST(Intersect, ZeroAreaTrianglesNeverHit) {
+    const FlatScene flat = make_flat({{Vec3{0, 0, 2}, Vec3{1, 0, 2}, Vec3{1, 0, 2}},
+                                      {Vec3{0, 0, 2}, Vec3{0, 0, 2}, Vec3{0, 0, 2}},
+                                      {Vec3{0, 0, 2}, Vec3{1, 1, 2}, Vec3{2, 2, 2}}});
+    for (const Ray& r : {ray_along_z({0.5f, 0, 0}), ray_along_z({0, 0, 0}), ray_along_z({1, 1, 0})}) {
+        EXPECT_FALSE(trace_both(flat, r).is_hit());
+    }
+    // Seen edge-on, a real triangle is not hit either (det == 0).
+    Ray grazing;
+    grazing.origin = {-1, 0.2f, 2};
+    grazing.direction = {1, 0, 0};
+    EXPECT_FALSE(trace_both(make_flat({tri_at(2)}), grazing).is_hit());
+}
+
+TEST(Intersect, InvalidRaysMiss) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const Ray good = ray_along_z({0.2f, 0.2f, 0});
+    ASSERT_TRUE(trace_both(flat, good).is_hit());
+    std::vector<Ray> bad(8, good);
+    bad[0].origin.x = nan;
+    bad[1].direction.z = nan;
+    bad[2].origin.y = kInfinity;
+    bad[3].direction = {0, 0, 0};
+    bad[4].tnear = nan;
+    bad[5].tfar = nan;
+    bad[6].tnear = 3;
+    bad[6].tfar = 1;  // tnear > tfar
+    bad[7].direction.x = -kInfinity;
+    for (const Ray& r : bad) {
+        EXPECT_FALSE(ray_is_traceable(r));
+        EXPECT_FALSE(trace_both(flat, r).is_hit());
+    }
+}
+
+}  // namespace
+}  // namespace glint

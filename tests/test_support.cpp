@@ -1,0 +1,246 @@
+#include "test_support.h"
+
+#include "glint/camera_rays.h"
+#include "glint/dacrt.h"
+#include "glint/oracle.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace glint::testing {
+
+FlatScene flat_of(const Scene& scene) {
+    FlatScene flat;
+    flatten(scene, flat);
+    return flat;
+}
+
+std::string to_string(SoupKind kind) {
+    switch (kind) {
+        case SoupKind::uniform: return "uniform";
+        case SoupKind::clustered: return "clustered";
+        case SoupKind::thin_slab: return "thin_slab";
+        case SoupKind::huge_and_tiny: return "huge_and_tiny";
+        case SoupKind::duplicated: return "duplicated";
+        case SoupKind::zero_area: return "zero_area";
+    }
+    return "?";
+}
+
+FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles) {
+    FlatScene flat;
+    flat.materials.push_back({});
+    for (const auto& t : triangles) {
+        const auto id = static_cast<std::uint32_t>(flat.full.size());
+        flat.full.push_back(make_full_triangle(t[0], t[1], t[2], {0, 1, 0}, {0, 1, 0}, {0, 1, 0},
+                                               {}, {}, {}, 0));
+        flat.triangles.push_back(make_triangle(flat.full.back(), id));
+    }
+    return flat;
+}
+
+FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    const auto point = [&] { return Vec3{unit(rng), unit(rng), unit(rng)}; };
+    std::vector<std::array<Vec3, 3>> tris;
+    std::vector<Vec3> centres;
+    for (int i = 0; i < 6; ++i) centres.push_back(point());
+    while (tris.size() < count) {
+        Vec3 c = point();
+        float size = 0.1f;
+        switch (kind) {
+            case SoupKind::uniform: break;
+            case SoupKind::clustered:
+                c = centres[rng() % centres.size()] + point() * 0.05f;
+                size = 0.02f;
+                break;
+            case SoupKind::thin_slab: c.y *= 1e-3f; break;
+            case SoupKind::huge_and_tiny: size = (rng() % 8 == 0) ? 3.0f : 1e-3f; break;
+            case SoupKind::duplicated: break;
+            case SoupKind::zero_area: break;
+        }
+        std::array<Vec3, 3> t{c + point() * size, c + point() * size, c + point() * size};
+        if (kind == SoupKind::thin_slab) {
+            for (Vec3& v : t) v.y = c.y + (v.y - c.y) * 1e-3f;
+        }
+        if (kind == SoupKind::zero_area && rng() % 3 == 0) {
+            if (rng() % 2) t[2] = t[1];                               // repeated vertex
+            else t[2] = t[0] + (t[1] - t[0]) * 0.5f;                 // collinear (may round)
+        }
+        tris.push_back(t);
+        if (kind == SoupKind::duplicated && tris.size() < count && rng() % 2) {
+            tris.push_back(t);  // exact copy: equal t, the smaller id must win
+            if (tris.size() < count && rng() % 2) tris.push_back({t[1], t[2], t[0]});  // rotated
+        }
+    }
+    return make_flat(tris);
+}
+
+std::vector<Ray> random_rays(std::size_t count, std::uint64_t seed, float extent) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    std::vector<Ray> rays(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        Ray& r = rays[i];
+        r.origin = Vec3{unit(rng), unit(rng), unit(rng)} * extent;
+        r.direction = {unit(rng), unit(rng), unit(rng)};
+        switch (rng() % 16) {
+            case 0: r.direction = {0, 0, unit(rng) < 0 ? -1.0f : 1.0f}; break;  // axis-aligned
+            case 1: r.direction = {unit(rng), 0, 0}; break;
+            case 2: r.tfar = std::fabs(unit(rng)) * extent; break;             // limited
+            case 3: r.tnear = std::fabs(unit(rng)) * extent * 0.5f; break;
+            default: break;
+        }
+        r.id = static_cast<std::uint32_t>(i);
+    }
+    return rays;
+}
+
+std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), u01(0.0f, 1.0f);
+    std::vector<Ray> rays(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const FullTriangle& t = scene.full[rng() % scene.full.size()];
+        float a = u01(rng), b = u01(rng);
+        if (a + b > 1) {
+            a = 1 - a;
+            b = 1 - b;
+        }
+        switch (rng() % 8) {
+            case 0: b = 0; break;          // on edge v0-v1
+            case 1: a = 1 - b; break;      // on edge v1-v2
+            case 2: a = b = 0; break;      // on vertex v0
+            default: break;
+        }
+        const Vec3 target = t.v0 * (1 - a - b) + t.v1 * a + t.v2 * b;
+        Ray& r = rays[i];
+        r.origin = Vec3{unit(rng), unit(rng), unit(rng)} * 2.0f;
+        r.direction = target - r.origin;
+        r.id = static_cast<std::uint32_t>(i);
+    }
+    return rays;
+}
+
+std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed) {
+    const auto random = random_rays(count - count / 2, seed);
+    const auto aimed = aimed_rays(scene, count / 2, seed + 1);
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < count; ++i) {
+        rays.push_back(i % 2 == 0 ? random[i / 2] : aimed[i / 2]);
+        rays.back().id = static_cast<std::uint32_t>(i);
+    }
+    return rays;
+}
+
+namespace {
+std::string describe(const Hit& h) {
+    std::ostringstream s;
+    s << "{prim " << h.prim << ", t " << h.t << " (0x" << std::hex << std::bit_cast<std::uint32_t>(h.t)
+      << std::dec << "), u " << h.u << ", v " << h.v << "}";
+    return s.str();
+}
+}  // namespace
+
+::testing::AssertionResult hits_identical(std::span<const Hit> expected, std::span<const Hit> actual) {
+    if (expected.size() != actual.size()) {
+        return ::testing::AssertionFailure() << "sizes differ: " << expected.size() << " vs "
+                                             << actual.size();
+    }
+    std::size_t differences = 0;
+    std::ostringstream first;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        // Bitwise, so that -0 and +0 or two NaNs are not waved through.
+        if (std::memcmp(&expected[i], &actual[i], sizeof(Hit)) != 0) {
+            if (differences < 5) {
+                first << "\n  ray " << i << ": expected " << describe(expected[i]) << ", got "
+                      << describe(actual[i]);
+            }
+            ++differences;
+        }
+    }
+    if (differences == 0) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << differences << " of " << expected.size()
+                                         << " hits differ" << first.str();
+}
+
+namespace {
+
+// Primary rays of the scene's camera at a reduced size, with the same view.
+std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height) {
+    Camera camera = scene.camera;
+    camera.width = width;
+    camera.height = height;
+    return camera_rays(camera);
+}
+
+void expect_dacrt_equals_oracle(const FlatScene& flat, const std::vector<Ray>& rays,
+                                std::size_t min_hits) {
+    std::vector<Hit> expected(rays.size()), actual(rays.size());
+    trace_oracle(flat, rays, expected);
+    trace_dacrt_reference(flat, rays, actual);
+    EXPECT_TRUE(testing::hits_identical(expected, actual));
+    std::size_t hits = 0;
+    for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
+    EXPECT_GE(hits, min_hits);
+}
+
+}  // namespace
+
+void expect_scene_matches_oracle(const Scene& scene) {
+    const FlatScene flat = flat_of(scene);
+    const std::vector<Ray> primary = small_camera_rays(scene, 256, 144);
+    // The room is closed, so every camera ray hits something.
+    expect_dacrt_equals_oracle(flat, primary, primary.size());
+
+    std::vector<Hit> hits(primary.size());
+    trace_dacrt_reference(flat, primary, hits);
+    const auto reflect = secondary_rays(flat, primary, hits, SecondaryKind::reflect, 0);
+    const auto diffuse = secondary_rays(flat, primary, hits, SecondaryKind::diffuse, 7);
+    ASSERT_GT(reflect.size(), 500u) << "the reflective object should be in view";
+    expect_dacrt_equals_oracle(flat, reflect, reflect.size() * 9 / 10);
+    expect_dacrt_equals_oracle(flat, diffuse, diffuse.size() * 9 / 10);
+
+    // Random rays from inside the room: a closed room means every valid ray hits.
+    auto random = testing::random_rays(20000, 11, 3.5f);
+    for (Ray& r : random) {
+        r.origin.y = r.origin.y * 0.6f + 2.5f;
+        r.tnear = 0;
+        r.tfar = kInfinity;
+    }
+    expect_dacrt_equals_oracle(flat, random, random.size());
+}
+
+
+std::filesystem::path fresh_temp_dir(const std::string& name) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) /
+                     ("glint_" + name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+CommandResult run_glint(const std::string& args) {
+    const std::string command = std::string("'") + GLINT_EXE + "' " + args + " 2>&1";
+    CommandResult result;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) return result;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
+    const int status = ::pclose(pipe);
+    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return result;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+}  // namespace glint::testing

@@ -1,0 +1,66 @@
+#pragma once
+// Scenes, rays and comparisons shared by the tests.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "glint/flat_scene.h"
+#include "glint/ray.h"
+#include "glint/scene.h"
+
+namespace glint::testing {
+
+/// Kinds of random triangle soup the tracer must handle exactly.
+enum class SoupKind { uniform, clustered, thin_slab, huge_and_tiny, duplicated, zero_area };
+std::string to_string(SoupKind kind);
+
+/// A random soup of `count` triangles in roughly [-1, 1]^3, reproducible from `seed`.
+FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed);
+
+/// A FlatScene of explicit triangles (one material).
+FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles);
+
+/// Rays with origins in [-2, 2]^3 and random directions (a few axis-aligned ones and a few
+/// with tnear/tfar limits mixed in), reproducible from `seed`.
+std::vector<Ray> random_rays(std::size_t count, std::uint64_t seed, float extent = 2.0f);
+
+/// Rays from random origins in [-2, 2]^3 towards random points of random triangles of the
+/// scene: inside, and exactly on edges and vertices (where neighbours tie).
+std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed);
+
+/// Half random_rays, half aimed_rays, interleaved.
+std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed);
+
+/// Checks that two hit arrays are identical to the bit and reports the first few that are not.
+::testing::AssertionResult hits_identical(std::span<const Hit> expected, std::span<const Hit> actual);
+
+/// The scene flattened.
+FlatScene flat_of(const Scene& scene);
+
+/// The DACRT reference equals the oracle bit for bit on the scene's camera rays (at 256x144),
+/// their reflection and diffuse rays, and random rays from inside the room; every camera and
+/// random ray hits (the room is closed).
+void expect_scene_matches_oracle(const Scene& scene);
+
+/// A fresh empty folder under the test temp dir.
+std::filesystem::path fresh_temp_dir(const std::string& name);
+
+/// What a command printed (stdout and stderr together) and its exit status.
+struct CommandResult {
+    int status = -1;
+    std::string output;
+};
+
+/// Runs the built glint executable with the given arguments (a shell word list).
+CommandResult run_glint(const std::string& args);
+
+/// Writes text to a file.
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace glint::testing
