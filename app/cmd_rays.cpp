@@ -28,7 +28,7 @@ int run_rays(const RaysArgs& args) {
         FlatScene flat;
         flatten(scene, flat);
         std::vector<Hit> hits(rays.size());
-        trace_dacrt_reference(flat, rays, hits);
+        trace_dacrt(flat, rays, hits);
         const auto kind = args.kind == "reflect" ? SecondaryKind::reflect : SecondaryKind::diffuse;
         rays = secondary_rays(flat, rays, hits, kind, args.seed);
     }

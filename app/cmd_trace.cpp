@@ -45,8 +45,10 @@ int run_trace(const TraceArgs& args) {
     std::vector<Hit> hits(rays.size());
     if (args.tracer == "oracle") {
         trace_oracle(flat, rays, hits);
-    } else {
+    } else if (args.tracer == "reference") {
         trace_dacrt_reference(flat, rays, hits);
+    } else {
+        trace_dacrt(flat, rays, hits);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
@@ -86,8 +88,10 @@ Command add_trace_command(CLI::App& app) {
     cmd->add_option("--out", args->out, "output .hits file")->required();
     cmd->add_option("--threads", args->threads, "worker threads (0 = all cores)")
         ->check(CLI::Range(0, 4096));
-    cmd->add_option("--tracer", args->tracer, "dacrt (divide and conquer) or oracle (brute force)")
-        ->check(CLI::IsMember({"dacrt", "oracle"}));
+    cmd->add_option("--tracer", args->tracer,
+                    "dacrt (task-parallel divide and conquer), reference (the thesis's serial "
+                    "DACRT) or oracle (brute force); all give identical hits")
+        ->check(CLI::IsMember({"dacrt", "reference", "oracle"}));
     cmd->add_flag("--json", args->json, "print one line of JSON instead of the table");
     return {cmd, [args] { return run_trace(*args); }};
 }

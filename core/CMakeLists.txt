@@ -4,6 +4,7 @@ add_library(glint_core
     src/ascii_ply.cpp
     src/builtin_scenes.cpp
     src/camera_rays.cpp
+    src/dacrt_parallel.cpp
     src/dacrt_reference.cpp
     src/flat_scene.cpp
     src/model_loader.cpp

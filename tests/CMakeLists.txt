@@ -11,6 +11,7 @@ add_executable(glint_tests
     cli_test.cpp
     intersect_test.cpp
     model_loader_test.cpp
+    parallel_determinism_test.cpp
     ray_file_test.cpp
     scenes_test.cpp
     tracer_oracle_test.cpp
@@ -25,3 +26,6 @@ add_executable(glint_dragon_tests dragon_room_test.cpp)
 target_link_libraries(glint_dragon_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
 gtest_discover_tests(glint_dragon_tests DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED dragons LABELS dragon TIMEOUT 1200)
+
+# GCC 12 warns falsely about std::string concatenation at -O2 (-Wrestrict, GCC PR 105329).
+set_source_files_properties(model_loader_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)

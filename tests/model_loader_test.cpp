@@ -80,6 +80,13 @@ std::string gltf_two_triangles() {
               {"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}]})";
 }
 
+// `text` with its first `from` replaced by `to` (by concatenation: GCC 12 warns falsely on
+// std::string::replace, PR 105329).
+std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    return text.substr(0, at) + to + text.substr(at + from.size());
+}
+
 FlatScene flat_of(const Scene& scene) {
     FlatScene flat;
     flatten(scene, flat);
@@ -159,15 +166,11 @@ TEST(ModelLoader, BadFilesAreErrorsNotCrashes) {
     EXPECT_NE(load_error(dir / "cut.ply").find("crashed"), std::string::npos) << load_error(dir / "cut.ply");
 
     // A garbled header line: Assimp loops forever on this one; the header check rejects it.
-    std::string garbled = kAsciiPly;
-    garbled.replace(garbled.find("property float z"), 16, "pHroperty float");
-    testing::write_text(dir / "garbled.ply", garbled);
+    testing::write_text(dir / "garbled.ply", replaced(kAsciiPly, "property float z", "pHroperty float"));
     EXPECT_NE(load_error(dir / "garbled.ply").find("garbled.ply:6"), std::string::npos) << load_error(dir / "garbled.ply");
 
     // An ASCII PLY whose face points past the vertices.
-    std::string bad_index = kAsciiPly;
-    bad_index.replace(bad_index.find("3 9 10 11"), 9, "3 9 10 99");
-    testing::write_text(dir / "index.ply", bad_index);
+    testing::write_text(dir / "index.ply", replaced(kAsciiPly, "3 9 10 11", "3 9 10 99"));
     EXPECT_FALSE(load_error(dir / "index.ply").empty());
 
     testing::write_text(dir / "garbage.obj", "this is not\x01\x02 an obj file\nf 1 2 3\n");

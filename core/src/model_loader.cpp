@@ -255,15 +255,16 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
         throw ModelError(name + ": " + e.what());
     }
     scene.name = path.filename().string();
-    for (Mesh& mesh : scene.meshes) {
-        // Missing, zero or non-finite normals in the file: compute smooth ones instead.
-        const bool usable =
-            mesh.normals.size() == mesh.positions.size() &&
-            std::all_of(mesh.normals.begin(), mesh.normals.end(),
-                        [](Vec3 n) { return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0); });
-        if (!usable) compute_smooth_normals(mesh);
-    }
     try {
+        for (Mesh& mesh : scene.meshes) {
+            // Missing, zero or non-finite normals in the file: compute smooth ones instead.
+            const bool usable =
+                mesh.normals.size() == mesh.positions.size() &&
+                std::all_of(mesh.normals.begin(), mesh.normals.end(), [](Vec3 n) {
+                    return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0);
+                });
+            if (!usable) compute_smooth_normals(mesh);
+        }
         validate(scene);
     } catch (const std::invalid_argument& e) {
         throw ModelError(name + ": " + e.what());

@@ -23,6 +23,7 @@ public:
     template <typename T>
     void put_array(const std::vector<T>& values) {
         put<std::uint64_t>(values.size());
+        if (values.empty()) return;
         const auto* p = reinterpret_cast<const unsigned char*>(values.data());
         bytes_.insert(bytes_.end(), p, p + values.size() * sizeof(T));
     }
@@ -53,7 +54,7 @@ public:
         const auto count = get<std::uint64_t>();
         if (count > (bytes_.size() - at_) / sizeof(T)) fail();
         std::vector<T> values(count);
-        std::memcpy(values.data(), bytes_.data() + at_, count * sizeof(T));
+        if (count > 0) std::memcpy(values.data(), bytes_.data() + at_, count * sizeof(T));
         at_ += count * sizeof(T);
         return values;
     }

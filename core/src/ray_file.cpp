@@ -125,14 +125,16 @@ std::vector<Hit> read_hits(const std::filesystem::path& path) {
     const std::vector<unsigned char> bytes = read_all(path);
     const std::uint64_t count = check_header(path, bytes, kHitsMagic, kHitRecordBytes, ".hits");
     std::vector<Hit> hits(count);
-    std::memcpy(hits.data(), bytes.data() + kFileHeaderBytes, count * kHitRecordBytes);
+    if (count > 0) std::memcpy(hits.data(), bytes.data() + kFileHeaderBytes, count * kHitRecordBytes);
     return hits;
 }
 
 std::vector<unsigned char> encode_hits(std::span<const Hit> hits) {
     std::vector<unsigned char> bytes = header(kHitsMagic, hits.size(), kHitRecordBytes);
     static_assert(sizeof(Hit) == kHitRecordBytes);
-    std::memcpy(bytes.data() + kFileHeaderBytes, hits.data(), hits.size() * kHitRecordBytes);
+    if (!hits.empty()) {
+        std::memcpy(bytes.data() + kFileHeaderBytes, hits.data(), hits.size() * kHitRecordBytes);
+    }
     return bytes;
 }
 

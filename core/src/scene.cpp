@@ -72,6 +72,15 @@ struct Vec3KeyHash {
 }  // namespace
 
 void compute_smooth_normals(Mesh& mesh) {
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+        for (std::uint32_t index : mesh.faces[f]) {
+            if (index >= mesh.positions.size()) {
+                throw std::invalid_argument("face " + std::to_string(f) + " uses vertex " +
+                                            std::to_string(index) + " of " +
+                                            std::to_string(mesh.positions.size()));
+            }
+        }
+    }
     // Group vertices by exact position, accumulate area-weighted face normals per group.
     std::unordered_map<Vec3Key, std::uint32_t, Vec3KeyHash> group_of_position;
     std::vector<std::uint32_t> group(mesh.positions.size());

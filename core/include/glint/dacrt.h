@@ -5,7 +5,7 @@
 // bounds (std::nth_element), the rays are filtered against each half's box, and both halves
 // recurse; when few rays or few triangles remain, every pair is tested.
 //
-// This is the serial reference. It partitions an index list of rays in place (each child
+// trace_dacrt_reference is the serial reference. It partitions an index list of rays in place (each child
 // re-filters the parent's list), visits the nearer child first by the rays' majority
 // direction, and skips a child for a ray whose closest hit is already nearer than the box.
 
@@ -23,6 +23,28 @@ struct DacrtOptions {
     std::size_t leaf_max_rays = 8;
     /// Stop splitting when at most this many triangles remain: test all pairs.
     std::size_t leaf_max_triangles = 8;
+
+    // trace_dacrt only: when a split runs its two children as parallel tasks. Below these
+    // sizes a node recurses serially (a task costs about a microsecond; a node of 2^16
+    // ray-triangle pairs costs far more). None depends on the thread count, so the work
+    // split, and with it every answer, is the same on any machine.
+    /// A node's rays x triangles must reach this to spawn.
+    std::size_t parallel_min_work = std::size_t{1} << 16;
+    /// A node must hold at least this many rays to spawn.
+    std::size_t parallel_min_rays = 256;
+    /// Splits spawn only this close to the root; each spawn copies the far child's rays, so
+    /// this bounds the extra memory to parallel_max_depth x rays x 48 bytes.
+    std::size_t parallel_max_depth = 16;
+
+    /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
+    /// walls) from the small ones around their centres, so every node along their path keeps
+    /// a room-sized box and all its rays. With this on, a node whose triangles include a
+    /// few large ones (spanning over half the node's box on its longest axis, at most 1/8 of
+    /// the node's triangles) splits them off from the rest instead. Off: the thesis's split.
+    bool isolate_large_triangles = true;
+    /// Isolation is tried only this close to the root, which bounds the depth by this plus
+    /// log2(triangles).
+    std::size_t isolate_max_depth = 24;
 };
 
 /// Per-call counters, for benchmarks and tests of the recursion itself.
@@ -32,8 +54,16 @@ struct DacrtStats {
     std::size_t max_depth = 0;
 };
 
-/// Traces every ray; hits.size() must equal rays.size(). Answers are exactly the oracle's.
+/// The thesis's serial tracer, as written: traces every ray; hits.size() must equal
+/// rays.size(). Answers are exactly the oracle's.
 DacrtStats trace_dacrt_reference(const FlatScene& scene, std::span<const Ray> rays,
                                  std::span<Hit> hits, const DacrtOptions& options = {});
+
+/// The task-parallel tracer (oneTBB), with rays moved in memory as 48-byte records (after
+/// Afra 2012, "Incoherent ray tracing without acceleration structures"). Runs in the caller's
+/// task arena, so a tbb::global_control or task_arena limits its threads. Answers are
+/// bit-identical to trace_dacrt_reference and the oracle for any thread count.
+DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
+                       const DacrtOptions& options = {});
 
 }  // namespace glint

@@ -32,7 +32,9 @@ inline bool intersect_moller_trumbore(Vec3 origin, Vec3 direction, float tnear,
     // Written so that NaN fails every comparison; abs_det == 0 for zero-area triangles and
     // for rays parallel to the plane.
     if (!(abs_det > 0 && u >= 0 && v >= 0 && u + v <= abs_det)) return false;
-    const float t_hit = t / abs_det;
+    // + 0.0f turns a t of -0 into +0: equal t must mean equal bits, for the tie rule and for
+    // the parallel tracer's (t, prim) keys.
+    const float t_hit = t / abs_det + 0.0f;
     // t / abs_det may overflow to +inf for a nearly parallel ray: that is not a hit.
     if (!(t_hit >= tnear && t_hit < kInfinity)) return false;
     if (!hit_is_closer(t_hit, prim, best.t, best.prim)) return false;

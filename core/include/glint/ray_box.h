@@ -21,12 +21,15 @@ inline float max_abs(Vec3 a) {
     return x > y ? (x > z ? x : z) : (y > z ? y : z);
 }
 
+/// The margin a ray contributes: relative to its origin.
+inline float ray_margin(Vec3 origin) { return kBoxMarginRelative * max_abs(origin); }
+
 /// Per-ray values the slab test needs, computed once per ray.
 struct RaySlab {
     Vec3 origin;
     Vec3 inv_direction;  // finite: zero components are replaced by a tiny value of their sign
     float tnear = 0;
-    float margin = 0;  // kBoxMarginRelative * max|origin|
+    float margin = 0;  // ray_margin(origin)
 };
 
 inline float safe_inverse(float d) {
@@ -40,7 +43,7 @@ inline RaySlab make_ray_slab(const Ray& r) {
             {safe_inverse(r.direction.x), safe_inverse(r.direction.y),
              safe_inverse(r.direction.z)},
             r.tnear,
-            kBoxMarginRelative * max_abs(r.origin)};
+            ray_margin(r.origin)};
 }
 
 /// The margin a box contributes: relative to its own coordinates.
@@ -49,20 +52,24 @@ inline float box_margin(const Aabb& b) {
     return kBoxMarginRelative * (lo > hi ? lo : hi);
 }
 
-/// Does the ray pass through the box, widened by box_margin + the ray's margin, at some
+/// Does the ray pass through the box, widened by margin (the box's plus the ray's), at some
 /// t in [tnear, tmax]? Conservative; never NaN.
-inline bool ray_overlaps_box(const RaySlab& r, const Aabb& b, float margin_of_box, float tmax) {
-    const float m = margin_of_box + r.margin;
-    float t_enter = r.tnear, t_exit = tmax;
+inline bool ray_overlaps_box(Vec3 origin, Vec3 inv_direction, float tnear, float tmax,
+                             const Aabb& b, float margin) {
+    float t_enter = tnear, t_exit = tmax;
     for (int axis = 0; axis < 3; ++axis) {
-        const float t0 = (b.lo[axis] - m - r.origin[axis]) * r.inv_direction[axis];
-        const float t1 = (b.hi[axis] + m - r.origin[axis]) * r.inv_direction[axis];
+        const float t0 = (b.lo[axis] - margin - origin[axis]) * inv_direction[axis];
+        const float t1 = (b.hi[axis] + margin - origin[axis]) * inv_direction[axis];
         const float lo = t0 < t1 ? t0 : t1;
         const float hi = t0 < t1 ? t1 : t0;
         t_enter = lo > t_enter ? lo : t_enter;
         t_exit = hi < t_exit ? hi : t_exit;
     }
     return t_enter <= t_exit;
+}
+
+inline bool ray_overlaps_box(const RaySlab& r, const Aabb& b, float margin_of_box, float tmax) {
+    return ray_overlaps_box(r.origin, r.inv_direction, r.tnear, tmax, b, margin_of_box + r.margin);
 }
 
 }  // namespace glint

@@ -61,7 +61,8 @@ struct Scene {
 void validate(const Scene& scene);
 
 /// Area-weighted smooth vertex normals. Vertices at the same position share a normal, so a
-/// mesh whose loader split vertices per face is still shaded smoothly.
+/// mesh whose loader split vertices per face is still shaded smoothly. Throws
+/// std::invalid_argument if a face index is out of range.
 void compute_smooth_normals(Mesh& mesh);
 
 }  // namespace glint

@@ -1,0 +1,117 @@
+// glint_bench: rays per second of Glint's tracers on dragon-room and the default scene.
+// Every case checks its answers against the serial reference once, untimed, before timing.
+//
+//   glint_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// A frame, as timed here, is what the renderer pays each frame: flattening the scene's
+// triangles afresh and tracing every ray.
+
+#include <benchmark/benchmark.h>
+
+#include <tbb/task_arena.h>
+
+#include <cstring>
+#include <thread>
+
+#include "bench_scenes.h"
+#include "glint/dacrt.h"
+#include "glint/flat_scene.h"
+
+namespace glint::bench {
+namespace {
+
+// Serial thesis DACRT: flatten + trace per iteration.
+void BM_SerialReference(benchmark::State& state, std::string scene_name, RayKind kind) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> hits(rays.size());
+    FlatScene flat;
+    for (auto _ : state) {
+        flatten(s.scene, flat);
+        trace_dacrt_reference(flat, rays, hits);
+        benchmark::DoNotOptimize(hits.data());
+    }
+    state.counters["rays"] = static_cast<double>(rays.size());
+    state.counters["triangles"] = static_cast<double>(flat.size());
+    state.counters["rays_per_s"] = benchmark::Counter(
+        static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Task-parallel DACRT at a thread limit: flatten + trace per iteration.
+void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> hits(rays.size()), reference(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);  // untimed: the answers must not change
+    const auto threads = static_cast<int>(state.range(0));
+    tbb::task_arena arena(threads);
+    FlatScene flat;
+    for (auto _ : state) {
+        arena.execute([&] {
+            flatten(s.scene, flat);
+            trace_dacrt(flat, rays, hits);
+        });
+        benchmark::DoNotOptimize(hits.data());
+    }
+    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+        state.SkipWithError("hits differ from the serial reference");
+    }
+    state.counters["threads"] = threads;
+    state.counters["rays"] = static_cast<double>(rays.size());
+    state.counters["rays_per_s"] = benchmark::Counter(
+        static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Flattening alone: the part of a frame that does not depend on rays.
+void BM_Flatten(benchmark::State& state, std::string scene_name) {
+    const BenchScene& s = bench_scene(scene_name);
+    const auto threads = static_cast<int>(state.range(0));
+    tbb::task_arena arena(threads);
+    FlatScene flat;
+    for (auto _ : state) {
+        arena.execute([&] { flatten(s.scene, flat); });
+        benchmark::DoNotOptimize(flat.full.data());
+    }
+    state.counters["triangles"] = static_cast<double>(flat.size());
+}
+
+void register_all() {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
+        for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
+            const std::string name = std::string("dacrt/") + scene + "/" + to_string(kind);
+            benchmark::RegisterBenchmark(name.c_str(), BM_Dacrt, std::string(scene), kind)
+                ->DenseRange(1, 2 * cores)
+                ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(0.5);
+        }
+        benchmark::RegisterBenchmark((std::string("flatten/") + scene).c_str(), BM_Flatten, std::string(scene))
+            ->DenseRange(1, 2 * cores)
+            ->ArgName("threads")
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+    }
+    for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
+        for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
+            const std::string name = std::string("serial/") + scene + "/" + to_string(kind);
+            benchmark::RegisterBenchmark(name.c_str(), BM_SerialReference, std::string(scene), kind)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(0.5);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace glint::bench
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    glint::bench::register_all();
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

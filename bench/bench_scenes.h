@@ -1,0 +1,29 @@
+#pragma once
+// Scenes and rays for the benchmarks, loaded once per process and shared by every case.
+
+#include <string>
+#include <vector>
+
+#include "glint/flat_scene.h"
+#include "glint/ray.h"
+#include "glint/scene.h"
+
+namespace glint::bench {
+
+enum class RayKind { primary, reflect, diffuse };
+const char* to_string(RayKind kind);
+
+/// A scene with its flattened triangles and its camera's rays of each kind (1280x720).
+struct BenchScene {
+    std::string name;
+    Scene scene;
+    FlatScene flat;
+    std::vector<Ray> primary, reflect, diffuse;
+
+    const std::vector<Ray>& rays(RayKind kind) const;
+};
+
+/// "default" or "dragon-room:N"; cached. Throws if the dragons are not fetched.
+const BenchScene& bench_scene(const std::string& name);
+
+}  // namespace glint::bench
