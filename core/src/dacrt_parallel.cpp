@@ -23,12 +23,11 @@
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include "glint/dacrt.h"
 #include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
+#include "task_sync.h"
 
 namespace glint {
 
@@ -106,7 +105,7 @@ public:
         std::copy_if(rays.begin(), rays.end(), std::back_inserter(far_rays),
                      [&](const RayRecord& r) { return overlaps(r, far_box, far_margin); });
         const std::size_t near_count = filter(rays, near_box);
-        tbb::parallel_invoke(
+        fork_join(
             [&] { recurse(near_begin, near_end, rays.first(near_count), depth + 1); },
             [&] { recurse(far_begin, far_end, std::span(far_rays), depth + 1); });
     }
@@ -218,7 +217,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     // Keys start at (tfar, miss); untraceable rays never enter the recursion.
     std::vector<std::atomic<std::uint64_t>> keys(rays.size());
     std::vector<unsigned char> traceable(rays.size());
-    tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) {
+    parallel_for_index(rays.size(), [&](std::size_t i) {
         traceable[i] = ray_is_traceable(rays[i]) ? 1 : 0;
         keys[i].store(hit_key(traceable[i] ? rays[i].tfar + 0.0f : kInfinity, kMissPrim),
                       std::memory_order_relaxed);
@@ -238,7 +237,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     tracer.recurse(0, triangles.size(), records, 0);
 
     // Reproduce t, u, v of each winner with the same kernel.
-    tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) {
+    parallel_for_index(rays.size(), [&](std::size_t i) {
         const std::uint64_t key = keys[i].load(std::memory_order_relaxed);
         const auto prim = static_cast<std::uint32_t>(key);
         Hit best;

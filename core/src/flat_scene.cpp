@@ -1,7 +1,8 @@
 #include "glint/flat_scene.h"
 
 #include <Eigen/LU>
-#include <tbb/parallel_for.h>
+
+#include "task_sync.h"
 
 namespace glint {
 
@@ -63,26 +64,23 @@ void flatten(const Scene& scene, FlatScene& out) {
         const Eigen::Matrix4f& m = inst.transform;
         const bool identity = m.isIdentity(0.0f);
         const Eigen::Matrix3f normal_matrix = m.topLeftCorner<3, 3>().inverse().transpose();
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.faces.size(), 4096),
-                          [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t f = range.begin(); f != range.end(); ++f) {
-                const auto& face = mesh.faces[f];
-                Vec3 p[3], n[3];
-                Vec2 uv[3];
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t index = face[k];
-                    p[k] = identity ? mesh.positions[index]
-                                    : transform_point(m, mesh.positions[index]);
-                    n[k] = identity ? mesh.normals[index]
-                                    : transform_normal(normal_matrix, mesh.normals[index]);
-                    uv[k] = mesh.texcoords[index];
-                }
-                const auto id = static_cast<std::uint32_t>(base + f);
-                out.full[id] = make_full_triangle(p[0], p[1], p[2], n[0], n[1], n[2], uv[0],
-                                                  uv[1], uv[2], inst.material);
-                out.triangles[id] = make_triangle(out.full[id], id);
+        parallel_for_index(mesh.faces.size(), [&](std::size_t f) {
+            const auto& face = mesh.faces[f];
+            Vec3 p[3], n[3];
+            Vec2 uv[3];
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t index = face[k];
+                p[k] = identity ? mesh.positions[index]
+                                : transform_point(m, mesh.positions[index]);
+                n[k] = identity ? mesh.normals[index]
+                                : transform_normal(normal_matrix, mesh.normals[index]);
+                uv[k] = mesh.texcoords[index];
             }
-        });
+            const auto id = static_cast<std::uint32_t>(base + f);
+            out.full[id] = make_full_triangle(p[0], p[1], p[2], n[0], n[1], n[2], uv[0],
+                                              uv[1], uv[2], inst.material);
+            out.triangles[id] = make_triangle(out.full[id], id);
+        }, 4096);
         base += mesh.faces.size();
     }
 }

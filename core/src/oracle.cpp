@@ -2,9 +2,9 @@
 
 #include <stdexcept>
 
-#include <tbb/parallel_for.h>
 
 #include "glint/moller_trumbore.h"
+#include "task_sync.h"
 
 namespace glint {
 
@@ -23,8 +23,7 @@ Hit trace_oracle_one(const FlatScene& scene, const Ray& ray) {
 void trace_oracle(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits) {
     if (hits.size() != rays.size()) throw std::invalid_argument("trace_oracle: size mismatch");
     // Each ray is independent, so running them in parallel cannot change any answer.
-    tbb::parallel_for(std::size_t{0}, rays.size(),
-                      [&](std::size_t i) { hits[i] = trace_oracle_one(scene, rays[i]); });
+    parallel_for_index(rays.size(), [&](std::size_t i) { hits[i] = trace_oracle_one(scene, rays[i]); }, 16);
 }
 
 }  // namespace glint
