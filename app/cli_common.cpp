@@ -2,7 +2,14 @@
 
 #include <cmath>
 
+#include "glint/builtin_scenes.h"
+
 namespace glint::app {
+
+CLI::Option* add_scene_option(CLI::App& cmd, std::string& scene) {
+    return cmd.add_option("--scene", scene, "built-in scene (" + builtin_scene_names() + ") or model file")
+        ->required();
+}
 
 void CameraFlags::add_to(CLI::App& cmd) {
     vp_opt = cmd.add_option("--vp", vp, "camera position x y z")->expected(3);

@@ -17,6 +17,9 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// The --scene option every command takes: a built-in name or a model file.
+CLI::Option* add_scene_option(CLI::App& cmd, std::string& scene);
+
 /// Camera flags as Embree's tutorials spell them; unset ones keep the scene's camera.
 struct CameraFlags {
     std::vector<float> vp, vi, vu;

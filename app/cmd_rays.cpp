@@ -44,8 +44,7 @@ int run_rays(const RaysArgs& args) {
 Command add_rays_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("rays", "Write camera, reflection or diffuse rays of a scene");
     auto args = std::make_shared<RaysArgs>();
-    cmd->add_option("--scene", args->scene, "built-in scene (" + builtin_scene_names() +
-                                                ") or model file")->required();
+    add_scene_option(*cmd, args->scene);
     cmd->add_option("--kind", args->kind,
                     "primary (through pixel centres), reflect or diffuse (from primary hits on "
                     "reflective surfaces)")

@@ -82,8 +82,7 @@ int run_trace(const TraceArgs& args) {
 Command add_trace_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("trace", "Trace a .rays file against a scene, write a .hits file");
     auto args = std::make_shared<TraceArgs>();
-    cmd->add_option("--scene", args->scene, "built-in scene (" + builtin_scene_names() +
-                                                ") or model file")->required();
+    add_scene_option(*cmd, args->scene);
     cmd->add_option("--rays", args->rays, "input .rays file")->required();
     cmd->add_option("--out", args->out, "output .hits file")->required();
     cmd->add_option("--threads", args->threads, "worker threads (0 = all cores)")
