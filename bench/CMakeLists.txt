@@ -1,7 +1,17 @@
 find_package(benchmark REQUIRED)
+# Embree 3 is only the benchmark's peer: without libembree-dev the bench builds without it.
+find_package(embree 3 QUIET)
 
 add_executable(glint_bench
     bench_main.cpp
     bench_scenes.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
+if(embree_FOUND)
+    target_sources(glint_bench PRIVATE embree_peer.cpp)
+    target_link_libraries(glint_bench PRIVATE embree)
+    target_compile_definitions(glint_bench PRIVATE GLINT_HAVE_EMBREE=1)
+else()
+    message(STATUS "Embree 3 not found: glint_bench is built without the Embree peer")
+    target_compile_definitions(glint_bench PRIVATE GLINT_HAVE_EMBREE=0)
+endif()

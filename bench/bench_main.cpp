@@ -11,9 +11,13 @@
 #include <tbb/task_arena.h>
 
 #include <cstring>
+#include <memory>
 #include <thread>
 
 #include "bench_scenes.h"
+#if GLINT_HAVE_EMBREE
+#include "embree_peer.h"
+#endif
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 
@@ -26,6 +30,8 @@ void BM_SerialReference(benchmark::State& state, std::string scene_name, RayKind
     const std::vector<Ray>& rays = s.rays(kind);
     std::vector<Hit> hits(rays.size());
     FlatScene flat;
+    flatten(s.scene, flat);
+    trace_dacrt_reference(flat, rays, hits);  // untimed warm-up
     for (auto _ : state) {
         flatten(s.scene, flat);
         trace_dacrt_reference(flat, rays, hits);
@@ -46,11 +52,15 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
     const auto threads = static_cast<int>(state.range(0));
     tbb::task_arena arena(threads);
     FlatScene flat;
-    for (auto _ : state) {
+    const auto frame = [&] {
         arena.execute([&] {
             flatten(s.scene, flat);
             trace_dacrt(flat, rays, hits);
         });
+    };
+    frame();  // untimed warm-up: first-touch page faults and TBB start-up are not a frame's cost
+    for (auto _ : state) {
+        frame();
         benchmark::DoNotOptimize(hits.data());
     }
     if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
@@ -75,6 +85,57 @@ void BM_Flatten(benchmark::State& state, std::string scene_name) {
     state.counters["triangles"] = static_cast<double>(flat.size());
 }
 
+#if GLINT_HAVE_EMBREE
+// Embree's frame for a fully dynamic scene: copy the frame's vertices in, rebuild (LOW) or
+// refit the BVH, trace. With rebuild = false and MEDIUM quality: trace alone on a BVH built
+// once (the static bound).
+enum class EmbreeMode { rebuild_low, refit, static_medium };
+
+void BM_Embree(benchmark::State& state, std::string scene_name, RayKind kind, EmbreeMode mode) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> reference(rays.size());
+    trace_dacrt(s.flat, rays, reference);
+    const auto threads = static_cast<int>(state.range(0));
+    tbb::task_arena arena(threads);
+    std::vector<RTCRayHit> hits;
+    std::unique_ptr<EmbreeScene> embree;
+    arena.execute([&] {
+        embree = std::make_unique<EmbreeScene>(
+            s.flat, mode == EmbreeMode::static_medium ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_LOW,
+            mode == EmbreeMode::refit);
+        embree->trace(rays, hits);  // untimed warm-up
+    });
+    for (auto _ : state) {
+        arena.execute([&] {
+            if (mode != EmbreeMode::static_medium) embree->update(s.flat);
+            embree->trace(rays, hits);
+        });
+        benchmark::DoNotOptimize(hits.data());
+    }
+    state.counters["threads"] = threads;
+    state.counters["rays"] = static_cast<double>(rays.size());
+    state.counters["same_prim_as_glint"] = agreement(hits, reference);
+    state.counters["rays_per_s"] = benchmark::Counter(
+        static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void register_embree(const char* scene, RayKind kind, int cores) {
+    const std::pair<EmbreeMode, const char*> modes[] = {{EmbreeMode::rebuild_low, "embree-rebuild-low"},
+                                                        {EmbreeMode::refit, "embree-refit"},
+                                                        {EmbreeMode::static_medium, "embree-static-medium"}};
+    for (const auto& [mode, label] : modes) {
+        const std::string name = std::string(label) + "/" + scene + "/" + to_string(kind);
+        benchmark::RegisterBenchmark(name.c_str(), BM_Embree, std::string(scene), kind, mode)
+            ->DenseRange(1, 2 * cores)
+            ->ArgName("threads")
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->MinTime(0.5);
+    }
+}
+#endif
+
 void register_all() {
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
@@ -87,6 +148,11 @@ void register_all() {
                 ->UseRealTime()
                 ->MinTime(0.5);
         }
+#if GLINT_HAVE_EMBREE
+        for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
+            register_embree(scene, kind, cores);
+        }
+#endif
         benchmark::RegisterBenchmark((std::string("flatten/") + scene).c_str(), BM_Flatten, std::string(scene))
             ->DenseRange(1, 2 * cores)
             ->ArgName("threads")

@@ -54,6 +54,49 @@ INSTANTIATE_TEST_SUITE_P(Soups, ParallelSoups,
                                            SoupKind::zero_area),
                          [](const auto& p) { return testing::to_string(p.param); });
 
+// Every split the fast tracer offers gives the oracle's answers.
+TEST(ParallelDacrt, EverySplitMatchesTheOracle) {
+    for (SoupKind kind : {SoupKind::uniform, SoupKind::huge_and_tiny, SoupKind::thin_slab}) {
+        const FlatScene flat = testing::make_soup(kind, 1500, 31);
+        const auto rays = testing::mixed_rays(flat, 4000, 37);
+        std::vector<Hit> expected(rays.size()), actual(rays.size());
+        trace_oracle(flat, rays, expected);
+        for (DacrtSplit split : {DacrtSplit::median, DacrtSplit::binned_sah}) {
+            for (bool isolate : {false, true}) {
+                DacrtOptions options = eager_spawning();
+                options.split = split;
+                options.isolate_large_triangles = isolate;
+                trace_dacrt(flat, rays, actual, options);
+                EXPECT_TRUE(testing::hits_identical(expected, actual))
+                    << testing::to_string(kind) << (split == DacrtSplit::median ? " median" : " sah")
+                    << (isolate ? " isolating" : "");
+            }
+        }
+    }
+}
+
+// Degenerate scenes: every centroid equal, or every triangle huge and nested, so no split
+// separates anything. The depth stays bounded and the answers exact.
+TEST(ParallelDacrt, DegenerateScenesStayBoundedAndExact) {
+    std::vector<std::array<Vec3, 3>> same_centroid, nested;
+    for (int i = 0; i < 2000; ++i) {
+        const float a = 0.001f * float(i);
+        same_centroid.push_back({Vec3{-1 - a, -1, 0}, Vec3{1 + a, -1, 0}, Vec3{0, 2, 0}});
+        const float s = 1.0f + 0.01f * float(i);
+        nested.push_back({Vec3{-s, -s, -s + a}, Vec3{s, -s, s}, Vec3{0, s, 0}});
+    }
+    for (const auto& tris : {same_centroid, nested}) {
+        const FlatScene flat = testing::make_flat(tris);
+        const auto rays = testing::mixed_rays(flat, 3000, 41);
+        std::vector<Hit> expected(rays.size()), actual(rays.size());
+        trace_oracle(flat, rays, expected);
+        const DacrtOptions options;
+        const DacrtStats stats = trace_dacrt(flat, rays, actual, options);
+        EXPECT_TRUE(testing::hits_identical(expected, actual));
+        EXPECT_LE(stats.max_depth, options.balanced_below_depth + 12);
+    }
+}
+
 TEST(ParallelDacrt, InvalidRaysAndLimitsMatchTheReference) {
     const FlatScene flat = testing::make_soup(SoupKind::uniform, 500, 2);
     auto rays = testing::random_rays(3000, 5);

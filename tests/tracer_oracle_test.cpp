@@ -31,7 +31,7 @@ TEST_P(SoupAgainstOracle, DacrtMatchesOracleExactly) {
         EXPECT_GT(hits, rays.size() / 10) << "the case should exercise hits, not only misses";
     }
 
-    for (const DacrtOptions options : {DacrtOptions{}, DacrtOptions{1, 1}, DacrtOptions{64, 2}}) {
+    for (const DacrtOptions& options : {DacrtOptions{}, DacrtOptions{1, 1}, DacrtOptions{64, 2}}) {
         trace_dacrt_reference(flat, rays, actual, options);
         EXPECT_TRUE(testing::hits_identical(expected, actual))
             << "leaf rays " << options.leaf_max_rays << ", leaf triangles "

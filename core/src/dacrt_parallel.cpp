@@ -19,6 +19,7 @@
 #include <atomic>
 #include <bit>
 #include <cassert>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -56,14 +57,30 @@ std::uint64_t hit_key(float t, std::uint32_t prim) {
     return (std::uint64_t{ordered_bits(t)} << 32) | prim;
 }
 
+/// What a node knows of its triangles: their union box and the box of their centroids
+/// (centroids scaled by 2, as Triangle::centroid2 gives them).
+struct NodeBounds {
+    Aabb box;
+    Aabb centroids;
+};
+
+NodeBounds bounds_of(std::span<const Triangle> triangles) {
+    NodeBounds b;
+    for (const Triangle& t : triangles) {
+        b.box.extend(t.bounds);
+        b.centroids.extend(t.bounds.lo + t.bounds.hi);
+    }
+    return b;
+}
+
 class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
                   std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles)
         : scene_(scene), options_(options), keys_(keys), triangles_(triangles) {}
 
-    void recurse(std::size_t tri_begin, std::size_t tri_end, std::span<RayRecord> rays,
-                 std::size_t depth) {
+    void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
+                 std::span<RayRecord> rays, std::size_t depth) {
         DacrtStats& stats = stats_.local();
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
@@ -73,12 +90,9 @@ public:
             return;
         }
 
-        const Split split = choose_split(tri_begin, tri_end, depth);
+        const Split split = choose_split(tri_begin, tri_end, bounds, depth);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
-        Aabb left_box, right_box;
-        for (std::size_t i = tri_begin; i < tri_mid; ++i) left_box.extend(triangles_[i].bounds);
-        for (std::size_t i = tri_mid; i < tri_end; ++i) right_box.extend(triangles_[i].bounds);
 
         // Near child first, by the majority of the rays' directions along the split axis.
         std::size_t positive = 0;
@@ -88,15 +102,18 @@ public:
         const std::size_t near_end = left_first ? tri_mid : tri_end;
         const std::size_t far_begin = left_first ? tri_mid : tri_begin;
         const std::size_t far_end = left_first ? tri_end : tri_mid;
-        const Aabb& near_box = left_first ? left_box : right_box;
-        const Aabb& far_box = left_first ? right_box : left_box;
+        const NodeBounds& near_bounds = left_first ? split.left : split.right;
+        const NodeBounds& far_bounds = left_first ? split.right : split.left;
+        const Aabb& near_box = near_bounds.box;
+        const Aabb& far_box = far_bounds.box;
 
         const bool spawn = depth < options_.parallel_max_depth &&
                            rays.size() >= options_.parallel_min_rays &&
                            rays.size() * tri_count >= options_.parallel_min_work;
+        stats.box_tests += 2 * rays.size();  // near and far filter each scan the node's rays
         if (!spawn) {
-            recurse(near_begin, near_end, rays.first(filter(rays, near_box)), depth + 1);
-            recurse(far_begin, far_end, rays.first(filter(rays, far_box)), depth + 1);
+            recurse(near_begin, near_end, near_bounds, rays.first(filter(rays, near_box)), depth + 1);
+            recurse(far_begin, far_end, far_bounds, rays.first(filter(rays, far_box)), depth + 1);
             return;
         }
         // Parallel: the far child traces its own copy while the near child permutes `rays`.
@@ -106,8 +123,8 @@ public:
                      [&](const RayRecord& r) { return overlaps(r, far_box, far_margin); });
         const std::size_t near_count = filter(rays, near_box);
         fork_join(
-            [&] { recurse(near_begin, near_end, rays.first(near_count), depth + 1); },
-            [&] { recurse(far_begin, far_end, std::span(far_rays), depth + 1); });
+            [&] { recurse(near_begin, near_end, near_bounds, rays.first(near_count), depth + 1); },
+            [&] { recurse(far_begin, far_end, far_bounds, std::span(far_rays), depth + 1); });
     }
 
     DacrtStats stats() const {
@@ -115,6 +132,7 @@ public:
         for (const DacrtStats& s : stats_) {
             total.leaves += s.leaves;
             total.pair_tests += s.pair_tests;
+            total.box_tests += s.box_tests;
             total.max_depth = std::max(total.max_depth, s.max_depth);
         }
         return total;
@@ -124,40 +142,136 @@ private:
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
         int axis;         // the axis that orders the children for near-first traversal
+        NodeBounds left, right;
     };
 
-    // Partitions the node's triangles in place and says where the halves meet.
-    Split choose_split(std::size_t tri_begin, std::size_t tri_end, std::size_t depth) {
-        const auto first = triangles_.begin();
-        const auto begin = first + static_cast<std::ptrdiff_t>(tri_begin);
-        const auto end = first + static_cast<std::ptrdiff_t>(tri_end);
-        const std::size_t tri_count = tri_end - tri_begin;
+    std::span<Triangle> range(std::size_t begin, std::size_t end) {
+        return std::span(triangles_).subspan(begin, end - begin);
+    }
 
-        if (options_.isolate_large_triangles && depth < options_.isolate_max_depth) {
-            Aabb node_box;
-            for (auto it = begin; it != end; ++it) node_box.extend(it->bounds);
-            const int axis = node_box.longest_axis();
-            const float half = 0.5f * node_box.extent()[axis];
-            const auto is_large = [&](const Triangle& t) {
-                return t.bounds.hi[axis] - t.bounds.lo[axis] > half;
-            };
-            const auto large = static_cast<std::size_t>(std::count_if(begin, end, is_large));
-            if (large > 0 && large <= tri_count / 8) {
-                std::stable_partition(begin, end, [&](const Triangle& t) { return !is_large(t); });
-                return {tri_end - large, axis};
+    // A split at `mid` of triangles already in place; the children's bounds by a pass each.
+    Split split_at(std::size_t tri_begin, std::size_t mid, std::size_t tri_end, int axis) {
+        return {mid, axis, bounds_of(range(tri_begin, mid)), bounds_of(range(mid, tri_end))};
+    }
+
+    // Partitions the node's triangles in place and says where the halves meet.
+    Split choose_split(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
+                       std::size_t depth) {
+        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        const std::size_t count = tris.size();
+        const int axis = bounds.centroids.longest_axis();
+        const float lo = bounds.centroids.lo[axis];
+        const float extent = bounds.centroids.hi[axis] - lo;
+        const std::size_t mid = tri_begin + count / 2;
+        const bool isolate = options_.isolate_large_triangles && depth < options_.isolate_max_depth;
+
+        if (depth >= options_.balanced_below_depth) return split_at(tri_begin, mid, tri_end, axis);
+        if (options_.split == DacrtSplit::binned_sah && extent > 0) {
+            return split_binned_sah(tri_begin, tri_end, bounds, isolate, axis, lo, extent);
+        }
+        if (isolate) {
+            if (auto split = split_large(tri_begin, tri_end, bounds, count_large(tris, bounds))) {
+                return *split;
             }
         }
-
-        // The thesis: the median centroid on the longest axis of the centroid bounds.
-        Aabb centroid_bounds;
-        for (auto it = begin; it != end; ++it) centroid_bounds.extend(it->bounds.lo + it->bounds.hi);
-        const int axis = centroid_bounds.longest_axis();
-        const std::size_t mid = tri_begin + tri_count / 2;
-        std::nth_element(begin, first + static_cast<std::ptrdiff_t>(mid), end,
-                         [axis](const Triangle& a, const Triangle& b) {
+        if (!(extent > 0)) return split_at(tri_begin, mid, tri_end, axis);  // any split is as good
+        std::nth_element(tris.begin(), tris.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                         tris.end(), [axis](const Triangle& a, const Triangle& b) {
                              return a.centroid2(axis) < b.centroid2(axis);
                          });
-        return {mid, axis};
+        return split_at(tri_begin, mid, tri_end, axis);
+    }
+
+    // "Large": spans over half the node's box on the box's longest axis.
+    struct LargeTest {
+        int axis;
+        float half;
+        bool operator()(const Triangle& t) const { return t.bounds.hi[axis] - t.bounds.lo[axis] > half; }
+    };
+    static LargeTest large_test(const NodeBounds& bounds) {
+        const int axis = bounds.box.longest_axis();
+        return {axis, 0.5f * bounds.box.extent()[axis]};
+    }
+    static std::size_t count_large(std::span<const Triangle> tris, const NodeBounds& bounds) {
+        return static_cast<std::size_t>(std::count_if(tris.begin(), tris.end(), large_test(bounds)));
+    }
+
+    // Splits the large triangles off when they are few (at most 1/8); nothing otherwise.
+    std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end,
+                                     const NodeBounds& bounds, std::size_t large) {
+        if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
+        const LargeTest is_large = large_test(bounds);
+        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        std::stable_partition(tris.begin(), tris.end(), [&](const Triangle& t) { return !is_large(t); });
+        return split_at(tri_begin, tri_end - large, tri_end, is_large.axis);
+    }
+
+    // One pass bins the triangles (and counts the large ones); a second partitions them.
+    Split split_binned_sah(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
+                           bool isolate, int axis, float lo, float extent) {
+        constexpr int kBins = 16;
+        struct Bin {
+            NodeBounds bounds;
+            std::size_t count = 0;
+        };
+        Bin bins[kBins];
+        const float scale = static_cast<float>(kBins) / extent;
+        const auto bin_of = [&](const Triangle& t) {
+            const int b = static_cast<int>((t.centroid2(axis) - lo) * scale);
+            return b < 0 ? 0 : (b >= kBins ? kBins - 1 : b);
+        };
+        const LargeTest is_large = large_test(bounds);
+        std::size_t large = 0;
+        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        for (const Triangle& t : tris) {
+            Bin& bin = bins[bin_of(t)];
+            ++bin.count;
+            bin.bounds.box.extend(t.bounds);
+            bin.bounds.centroids.extend(t.bounds.lo + t.bounds.hi);
+            large += is_large(t) ? 1 : 0;
+        }
+        if (isolate) {
+            if (auto split = split_large(tri_begin, tri_end, bounds, large)) return *split;
+        }
+
+        // Sweep: cost of cutting before bin s = half-area x count on each side.
+        const auto half_area = [](const Aabb& b) {
+            const Vec3 e = b.extent();
+            return e.x * e.y + e.y * e.z + e.z * e.x;
+        };
+        float right_cost[kBins] = {};
+        Aabb right;
+        std::size_t right_count = 0;
+        for (int s = kBins - 1; s > 0; --s) {
+            right.extend(bins[s].bounds.box);
+            right_count += bins[s].count;
+            right_cost[s] = right_count ? half_area(right) * static_cast<float>(right_count) : 0;
+        }
+        Aabb left;
+        std::size_t left_count = 0, best_left_count = 0;
+        int best = 0;
+        float best_cost = kInfinity;
+        for (int s = 1; s < kBins; ++s) {
+            left.extend(bins[s - 1].bounds.box);
+            left_count += bins[s - 1].count;
+            if (left_count == 0 || left_count == tris.size()) continue;
+            const float cost = half_area(left) * static_cast<float>(left_count) + right_cost[s];
+            if (cost < best_cost) {
+                best_cost = cost;
+                best = s;
+                best_left_count = left_count;
+            }
+        }
+        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, axis);
+
+        std::partition(tris.begin(), tris.end(), [&](const Triangle& t) { return bin_of(t) < best; });
+        Split split{tri_begin + best_left_count, axis, {}, {}};
+        for (int b = 0; b < kBins; ++b) {
+            NodeBounds& side = b < best ? split.left : split.right;
+            side.box.extend(bins[b].bounds.box);
+            side.centroids.extend(bins[b].bounds.centroids);
+        }
+        return split;
     }
 
     static bool overlaps(const RayRecord& r, const Aabb& box, float box_margin_value) {
@@ -234,7 +348,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     std::vector<Triangle> triangles = scene.triangles;
 
     ParallelDacrt tracer(scene, options, keys, triangles);
-    tracer.recurse(0, triangles.size(), records, 0);
+    tracer.recurse(0, triangles.size(), bounds_of(triangles), records, 0);
 
     // Reproduce t, u, v of each winner with the same kernel.
     parallel_for_index(rays.size(), [&](std::size_t i) {

@@ -82,6 +82,7 @@ struct Recursion {
             const Aabb* box;
         };
         const Child left{tri_begin, tri_mid, &left_box}, right{tri_mid, tri_end, &right_box};
+        stats.box_tests += 2 * ray_ids.size();
         for (const Child& child : left_first ? std::array{left, right} : std::array{right, left}) {
             const std::size_t kept = filter(ray_ids, *child.box);
             recurse(child.begin, child.end, ray_ids.first(kept), depth + 1);

@@ -17,6 +17,16 @@
 
 namespace glint {
 
+/// How trace_dacrt splits a node's triangles.
+enum class DacrtSplit {
+    /// The thesis: std::nth_element at the median centroid of the longest axis.
+    median,
+    /// 16 centroid bins on the longest axis, cut where the surface-area heuristic
+    /// (area x count of each side) is least: two passes over the triangles per node, and
+    /// both children's boxes come from the bins.
+    binned_sah,
+};
+
 /// Thresholds of the recursion.
 struct DacrtOptions {
     /// Stop splitting when at most this many rays remain: test all pairs.
@@ -42,15 +52,22 @@ struct DacrtOptions {
     /// few large ones (spanning over half the node's box on its longest axis, at most 1/8 of
     /// the node's triangles) splits them off from the rest instead. Off: the thesis's split.
     bool isolate_large_triangles = true;
-    /// Isolation is tried only this close to the root, which bounds the depth by this plus
-    /// log2(triangles).
+    /// Isolation is tried only this close to the root.
     std::size_t isolate_max_depth = 24;
+
+    /// trace_dacrt only: the split of the remaining triangles.
+    DacrtSplit split = DacrtSplit::binned_sah;
+    /// Below this depth every split halves the triangles by index, so the depth is at most
+    /// this plus log2(triangles) whatever the scene (an unbalanced SAH split could otherwise
+    /// peel one triangle per level).
+    std::size_t balanced_below_depth = 48;
 };
 
 /// Per-call counters, for benchmarks and tests of the recursion itself.
 struct DacrtStats {
     std::size_t leaves = 0;
-    std::size_t pair_tests = 0;
+    std::size_t pair_tests = 0;  // ray-triangle tests in leaves
+    std::size_t box_tests = 0;   // ray-box tests in filters
     std::size_t max_depth = 0;
 };
 
