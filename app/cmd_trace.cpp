@@ -11,6 +11,7 @@
 #include "glint/builtin_scenes.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
+#include "glint/isa.h"
 #include "glint/oracle.h"
 #include "glint/ray_file.h"
 
@@ -19,7 +20,7 @@ namespace glint::app {
 namespace {
 
 struct TraceArgs {
-    std::string scene, rays, out, tracer = "dacrt";
+    std::string scene, rays, out, tracer = "dacrt", isa = "auto";
     int threads = 0;
     bool json = false;
 };
@@ -33,6 +34,8 @@ int run_trace(const TraceArgs& args) {
     }
     const auto threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
 
+    const Isa isa = *parse_isa(args.isa);
+    if (!isa_supported(isa)) throw UsageError("--isa " + args.isa + ": this CPU does not support it");
     const Scene scene = load_scene(args.scene);
     const std::vector<Ray> rays = read_rays(args.rays);
     if (rays.empty()) throw UsageError(args.rays + ": holds no rays: nothing to trace");
@@ -48,7 +51,9 @@ int run_trace(const TraceArgs& args) {
     } else if (args.tracer == "reference") {
         trace_dacrt_reference(flat, rays, hits);
     } else {
-        trace_dacrt(flat, rays, hits);
+        DacrtOptions options;
+        options.isa = *parse_isa(args.isa);
+        trace_dacrt(flat, rays, hits, options);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
@@ -62,16 +67,17 @@ int run_trace(const TraceArgs& args) {
     if (args.json) {
         std::snprintf(line, sizeof line,
                       "{\"rays\":%zu,\"hits\":%zu,\"triangles\":%zu,\"threads\":%zu,"
-                      "\"trace_seconds\":%.6f,\"mrays_per_s\":%.4f,\"hash\":\"%s\"}",
-                      rays.size(), hit_count, flat.size(), threads, seconds, mrays, digest.c_str());
+                      "\"trace_seconds\":%.6f,\"mrays_per_s\":%.4f,\"hash\":\"%s\",\"isa\":\"%s\"}",
+                      rays.size(), hit_count, flat.size(), threads, seconds, mrays, digest.c_str(),
+                      std::string(to_string(resolve_isa(isa))).c_str());
         std::cout << line << '\n';
     } else {
         std::snprintf(line, sizeof line,
                       "scene      %s\ntriangles  %zu\nrays       %zu\nhits       %zu\n"
-                      "threads    %zu\ntracer     %s\nseconds    %.6f (flatten + trace)\n"
+                      "threads    %zu\ntracer     %s (isa %s)\nseconds    %.6f (flatten + trace)\n"
                       "rate       %.3f Mrays/s\nhash       %s (SHA-256 of %s)\n",
                       scene.name.c_str(), flat.size(), rays.size(), hit_count, threads,
-                      args.tracer.c_str(), seconds, mrays, digest.c_str(), args.out.c_str());
+                      args.tracer.c_str(), std::string(to_string(resolve_isa(isa))).c_str(), seconds, mrays, digest.c_str(), args.out.c_str());
         std::cout << line;
     }
     return 0;
@@ -91,6 +97,10 @@ Command add_trace_command(CLI::App& app) {
                     "dacrt (task-parallel divide and conquer), reference (the thesis's serial "
                     "DACRT) or oracle (brute force); all give identical hits")
         ->check(CLI::IsMember({"dacrt", "reference", "oracle"}));
+    cmd->add_option("--isa", args->isa,
+                    "SIMD width of the dacrt leaves: auto (widest supported), scalar, sse4, avx2, "
+                    "avx512; every choice gives identical hits")
+        ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
     cmd->add_flag("--json", args->json, "print one line of JSON instead of the table");
     return {cmd, [args] { return run_trace(*args); }};
 }

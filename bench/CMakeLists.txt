@@ -7,6 +7,8 @@ add_executable(glint_bench
     bench_scenes.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
+# The leaf-kernel case measures the private SIMD kernels directly.
+target_include_directories(glint_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 if(embree_FOUND)
     target_sources(glint_bench PRIVATE embree_peer.cpp)
     target_link_libraries(glint_bench PRIVATE embree)

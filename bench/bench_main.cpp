@@ -20,6 +20,8 @@
 #endif
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
+#include "glint/isa.h"
+#include "simd/leaf_block.h"
 
 namespace glint::bench {
 namespace {
@@ -136,7 +138,44 @@ void register_embree(const char* scene, RayKind kind, int cores) {
 }
 #endif
 
+// The leaf kernel alone, per ISA: one ray against a block of 64 dragon triangles, for 4096
+// rays aimed at the block (so the kernel does real work, hits included). Rate: pair tests/s.
+void BM_LeafKernel(benchmark::State& state, Isa isa) {
+    if (!isa_supported(isa)) {
+        state.SkipWithError("this CPU does not support the ISA");
+        return;
+    }
+    const BenchScene& s = bench_scene("dragon-room:4");
+    constexpr std::size_t kTriangles = 64, kRays = 4096;
+    const std::span<const Triangle> tris(s.flat.triangles.data() + 5000, kTriangles);
+    simd::LeafBlock block;
+    block.gather(s.flat, tris);
+    std::vector<Ray> rays(kRays);
+    for (std::size_t i = 0; i < kRays; ++i) {
+        const FullTriangle& t = s.flat.full[tris[i % kTriangles].id];
+        rays[i].origin = {0.5f, 1.5f, 3.0f};
+        rays[i].direction = (t.centroid - rays[i].origin) + t.e1 * (0.001f * float(i % 7));
+    }
+    const simd::LeafKernel kernel = simd::leaf_kernel(isa);
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        for (const Ray& r : rays) {
+            Hit best;
+            kernel(block, r.origin, r.direction, r.tnear, best);
+            hits += best.is_hit();
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["pairs_per_s"] = benchmark::Counter(
+        static_cast<double>(kTriangles * kRays), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void register_all() {
+    for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+        benchmark::RegisterBenchmark((std::string("leaf/") + std::string(to_string(isa))).c_str(),
+                                     BM_LeafKernel, isa)
+            ->Unit(benchmark::kMicrosecond);
+    }
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {

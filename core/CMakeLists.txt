@@ -7,11 +7,17 @@ add_library(glint_core
     src/dacrt_parallel.cpp
     src/dacrt_reference.cpp
     src/flat_scene.cpp
+    src/isa.cpp
     src/model_loader.cpp
     src/model_stream.cpp
     src/oracle.cpp
     src/ray_file.cpp
     src/scene.cpp
+    src/simd/leaf_avx2.cpp
+    src/simd/leaf_avx512.cpp
+    src/simd/leaf_block.cpp
+    src/simd/leaf_scalar.cpp
+    src/simd/leaf_sse4.cpp
 )
 add_library(glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC include PRIVATE src)

@@ -68,6 +68,22 @@ TEST_F(Cli, TraceAgreesWithOracleHashAndSha256) {
     EXPECT_EQ(sha.output.substr(0, 64), digest);
 }
 
+TEST_F(Cli, EveryIsaGivesTheSameHits) {
+    ASSERT_EQ(run_glint("rays --scene default --kind reflect --size 96 54 --out " + path("r.rays")).status, 0);
+    std::string first;
+    for (const char* isa : {"scalar", "sse4", "avx2", "avx512", "auto"}) {
+        const auto r = run_glint("trace --scene default --rays " + path("r.rays") + " --out " +
+                                 path("h.hits") + " --isa " + isa);
+        if (r.status == 1 && r.output.find("does not support") != std::string::npos) continue;
+        ASSERT_EQ(r.status, 0) << isa << ": " << r.output;
+        const std::string digest = hits_digest(read_hits(dir_ / "h.hits"));
+        if (first.empty()) first = digest;
+        EXPECT_EQ(digest, first) << isa;
+    }
+    EXPECT_EQ(run_glint("trace --scene default --rays " + path("r.rays") + " --out " + path("h.hits") +
+                        " --isa neon").status, 2);
+}
+
 TEST_F(Cli, NanRaysMissAndTheRestAreTraced) {
     auto rays = testing::random_rays(50, 4, 3.0f);
     rays[3].origin.x = std::numeric_limits<float>::quiet_NaN();

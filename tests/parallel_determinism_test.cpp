@@ -40,10 +40,15 @@ TEST_P(ParallelSoups, EqualsOracleForEveryThreadCount) {
     const auto rays = testing::mixed_rays(flat, 6000, 23);
     std::vector<Hit> expected(rays.size());
     trace_oracle(flat, rays, expected);
-    for (int threads : {1, 2, 3, 8, 17}) {
-        for (const DacrtOptions& options : {DacrtOptions{}, eager_spawning()}) {
-            EXPECT_TRUE(testing::hits_identical(expected, trace_in_arena(threads, flat, rays, options)))
-                << threads << " threads, min work " << options.parallel_min_work;
+    for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+        if (!isa_supported(isa)) continue;
+        for (int threads : {1, 2, 3, 8, 17}) {
+            for (DacrtOptions options : {DacrtOptions{}, eager_spawning()}) {
+                options.isa = isa;
+                EXPECT_TRUE(testing::hits_identical(expected, trace_in_arena(threads, flat, rays, options)))
+                    << to_string(isa) << ", " << threads << " threads, min work "
+                    << options.parallel_min_work;
+            }
         }
     }
 }

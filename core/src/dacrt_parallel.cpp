@@ -28,6 +28,7 @@
 #include "glint/dacrt.h"
 #include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
+#include "simd/leaf_block.h"
 #include "task_sync.h"
 
 namespace glint {
@@ -77,7 +78,11 @@ class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
                   std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles)
-        : scene_(scene), options_(options), keys_(keys), triangles_(triangles) {}
+        : scene_(scene),
+          options_(options),
+          kernel_(simd::leaf_kernel(resolve_isa(options.isa))),
+          keys_(keys),
+          triangles_(triangles) {}
 
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
                  std::span<RayRecord> rays, std::size_t depth) {
@@ -292,17 +297,16 @@ private:
               DacrtStats& stats) {
         ++stats.leaves;
         stats.pair_tests += rays.size() * (tri_end - tri_begin);
+        // The leaf's triangles as SoA, gathered once for all its rays (per-task scratch).
+        simd::LeafBlock& block = blocks_.local();
+        block.gather(scene_, range(tri_begin, tri_end));
         for (RayRecord& r : rays) {
             std::atomic<std::uint64_t>& key = keys_[r.id];
             std::uint64_t current = key.load(std::memory_order_relaxed);
             Hit best{static_cast<std::uint32_t>(current), from_ordered_bits(std::uint32_t(current >> 32))};
-            const std::uint32_t before = best.prim;
-            const float t_before = best.t;
-            for (std::size_t i = tri_begin; i < tri_end; ++i) {
-                const std::uint32_t id = triangles_[i].id;
-                intersect_moller_trumbore(r.origin, r.direction, r.tnear, scene_.full[id], id, best);
-            }
-            if (best.prim != before || best.t != t_before) {
+            const Hit before = best;
+            kernel_(block, r.origin, r.direction, r.tnear, best);
+            if (best.prim != before.prim || best.t != before.t) {
                 // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
                 const std::uint64_t mine = hit_key(best.t, best.prim);
                 while (mine < current &&
@@ -316,9 +320,11 @@ private:
 
     const FlatScene& scene_;
     const DacrtOptions& options_;
+    const simd::LeafKernel kernel_;
     std::span<std::atomic<std::uint64_t>> keys_;
     std::vector<Triangle>& triangles_;
     tbb::enumerable_thread_specific<DacrtStats> stats_;
+    tbb::enumerable_thread_specific<simd::LeafBlock> blocks_;
 };
 
 }  // namespace
@@ -327,6 +333,10 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
                        const DacrtOptions& options) {
     if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
     if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
+    if (!isa_supported(options.isa)) {
+        throw std::invalid_argument("trace_dacrt: this CPU does not support " +
+                                    std::string(to_string(options.isa)));
+    }
 
     // Keys start at (tfar, miss); untraceable rays never enter the recursion.
     std::vector<std::atomic<std::uint64_t>> keys(rays.size());

@@ -13,6 +13,7 @@
 #include <span>
 
 #include "glint/flat_scene.h"
+#include "glint/isa.h"
 #include "glint/ray.h"
 
 namespace glint {
@@ -54,6 +55,10 @@ struct DacrtOptions {
     bool isolate_large_triangles = true;
     /// Isolation is tried only this close to the root.
     std::size_t isolate_max_depth = 24;
+
+    /// trace_dacrt only: the instruction set of the leaves (the answers are the same for
+    /// every one). An ISA the CPU lacks is an error.
+    Isa isa = Isa::automatic;
 
     /// trace_dacrt only: the split of the remaining triangles.
     DacrtSplit split = DacrtSplit::binned_sah;

@@ -1,0 +1,38 @@
+#pragma once
+// One lane, for the scalar path: the same interface as the SIMD wrappers.
+
+#include <bit>
+#include <cstdint>
+
+namespace glint::simd {
+
+struct VFloat1 {
+    static constexpr int kWidth = 1;
+    using Mask = bool;
+    float v;
+
+    static VFloat1 load(const float* p) { return {*p}; }
+    static VFloat1 broadcast(float f) { return {f}; }
+    void store(float* p) const { *p = v; }
+    static unsigned bits(Mask m) { return m ? 1u : 0u; }
+};
+
+// Free functions rather than friends: GCC applies #pragma GCC target to them.
+inline VFloat1 operator+(VFloat1 a, VFloat1 b) { return {a.v + b.v}; }
+inline VFloat1 operator-(VFloat1 a, VFloat1 b) { return {a.v - b.v}; }
+inline VFloat1 operator*(VFloat1 a, VFloat1 b) { return {a.v * b.v}; }
+inline VFloat1 operator/(VFloat1 a, VFloat1 b) { return {a.v / b.v}; }
+inline VFloat1 operator-(VFloat1 a) { return {-a.v}; }
+/// a with its sign bit flipped where `sign` has its sign bit set.
+inline VFloat1 flip_sign(VFloat1 a, VFloat1 sign) {
+    return {std::bit_cast<float>(std::bit_cast<std::uint32_t>(a.v) ^
+                                 (std::bit_cast<std::uint32_t>(sign.v) & 0x80000000u))};
+}
+inline VFloat1::Mask operator>(VFloat1 a, VFloat1 b) { return a.v > b.v; }
+inline VFloat1::Mask operator>=(VFloat1 a, VFloat1 b) { return a.v >= b.v; }
+inline VFloat1::Mask operator<=(VFloat1 a, VFloat1 b) { return a.v <= b.v; }
+inline VFloat1::Mask operator<(VFloat1 a, VFloat1 b) { return a.v < b.v; }
+
+inline bool mask_and(bool a, bool b) { return a && b; }
+
+}  // namespace glint::simd
