@@ -54,10 +54,11 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
     const auto threads = static_cast<int>(state.range(0));
     tbb::task_arena arena(threads);
     FlatScene flat;
+    DacrtWorkspace workspace;  // kept across frames, as the renderer does
     const auto frame = [&] {
         arena.execute([&] {
             flatten(s.scene, flat);
-            trace_dacrt(flat, rays, hits);
+            trace_dacrt(flat, rays, hits, {}, workspace);
         });
     };
     frame();  // untimed warm-up: first-touch page faults and TBB start-up are not a frame's cost

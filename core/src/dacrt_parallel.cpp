@@ -19,6 +19,7 @@
 #include <atomic>
 #include <bit>
 #include <cassert>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -58,6 +59,51 @@ std::uint64_t hit_key(float t, std::uint32_t prim) {
     return (std::uint64_t{ordered_bits(t)} << 32) | prim;
 }
 
+/// A pool of ray buffers for the far children of parallel splits. A mutex, not per-thread
+/// storage: a thread waiting in fork_join may run any other task meanwhile.
+class RayBufferPool {
+public:
+    std::vector<RayRecord> acquire() {
+        std::lock_guard lock(mutex_);
+        if (free_.empty()) return {};
+        std::vector<RayRecord> buffer = std::move(free_.back());
+        free_.pop_back();
+        return buffer;
+    }
+    void release(std::vector<RayRecord>&& buffer) {
+        buffer.clear();  // keeps the capacity
+        std::lock_guard lock(mutex_);
+        free_.push_back(std::move(buffer));
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::vector<RayRecord>> free_;
+};
+
+}  // namespace
+
+struct DacrtWorkspace::Buffers {
+    std::unique_ptr<std::atomic<std::uint64_t>[]> keys;  // atomics cannot live in a vector that grows
+    std::size_t key_capacity = 0;
+    std::vector<RayRecord> records;
+    std::vector<Triangle> triangles;
+    RayBufferPool far_buffers;
+
+    std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
+        if (n > key_capacity) {
+            keys = std::make_unique<std::atomic<std::uint64_t>[]>(n);
+            key_capacity = n;
+        }
+        return {keys.get(), n};
+    }
+};
+
+DacrtWorkspace::DacrtWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+DacrtWorkspace::~DacrtWorkspace() = default;
+
+namespace {
+
 /// What a node knows of its triangles: their union box and the box of their centroids
 /// (centroids scaled by 2, as Triangle::centroid2 gives them).
 struct NodeBounds {
@@ -77,12 +123,14 @@ NodeBounds bounds_of(std::span<const Triangle> triangles) {
 class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
-                  std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles)
+                  std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles,
+                  RayBufferPool& far_buffers)
         : scene_(scene),
           options_(options),
           kernel_(simd::leaf_kernel(resolve_isa(options.isa))),
           keys_(keys),
-          triangles_(triangles) {}
+          triangles_(triangles),
+          far_buffers_(far_buffers) {}
 
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
                  std::span<RayRecord> rays, std::size_t depth) {
@@ -122,7 +170,7 @@ public:
             return;
         }
         // Parallel: the far child traces its own copy while the near child permutes `rays`.
-        std::vector<RayRecord> far_rays;
+        std::vector<RayRecord> far_rays = far_buffers_.acquire();
         const float far_margin = box_margin(far_box);
         std::copy_if(rays.begin(), rays.end(), std::back_inserter(far_rays),
                      [&](const RayRecord& r) { return overlaps(r, far_box, far_margin); });
@@ -130,6 +178,7 @@ public:
         fork_join(
             [&] { recurse(near_begin, near_end, near_bounds, rays.first(near_count), depth + 1); },
             [&] { recurse(far_begin, far_end, far_bounds, std::span(far_rays), depth + 1); });
+        far_buffers_.release(std::move(far_rays));
     }
 
     DacrtStats stats() const {
@@ -323,6 +372,7 @@ private:
     const simd::LeafKernel kernel_;
     std::span<std::atomic<std::uint64_t>> keys_;
     std::vector<Triangle>& triangles_;
+    RayBufferPool& far_buffers_;
     tbb::enumerable_thread_specific<DacrtStats> stats_;
     tbb::enumerable_thread_specific<simd::LeafBlock> blocks_;
 };
@@ -331,33 +381,43 @@ private:
 
 DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                        const DacrtOptions& options) {
+    DacrtWorkspace workspace;
+    return trace_dacrt(scene, rays, hits, options, workspace);
+}
+
+DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
+                       const DacrtOptions& options, DacrtWorkspace& workspace) {
     if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
     if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
     if (!isa_supported(options.isa)) {
         throw std::invalid_argument("trace_dacrt: this CPU does not support " +
                                     std::string(to_string(options.isa)));
     }
+    DacrtWorkspace::Buffers& buffers = workspace.buffers();
 
-    // Keys start at (tfar, miss); untraceable rays never enter the recursion.
-    std::vector<std::atomic<std::uint64_t>> keys(rays.size());
-    std::vector<unsigned char> traceable(rays.size());
+    // One key and one record per ray, written in parallel. Keys start at (tfar, miss). An
+    // untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it
+    // never reaches a leaf.
+    const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
+    std::vector<RayRecord>& records = buffers.records;
+    records.resize(rays.size());
     parallel_for_index(rays.size(), [&](std::size_t i) {
-        traceable[i] = ray_is_traceable(rays[i]) ? 1 : 0;
-        keys[i].store(hit_key(traceable[i] ? rays[i].tfar + 0.0f : kInfinity, kMissPrim),
-                      std::memory_order_relaxed);
-    });
-    std::vector<RayRecord> records;
-    records.reserve(rays.size());
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        if (!traceable[i]) continue;
         const Ray& r = rays[i];
+        const bool traceable = ray_is_traceable(r);
+        keys[i].store(hit_key(traceable ? r.tfar + 0.0f : kInfinity, kMissPrim),
+                      std::memory_order_relaxed);
         const RaySlab slab = make_ray_slab(r);
-        records.push_back({r.origin, r.tnear, r.direction, r.tfar, slab.inv_direction,
-                           static_cast<std::uint32_t>(i)});
-    }
-    std::vector<Triangle> triangles = scene.triangles;
+        records[i] = {r.origin,
+                      traceable ? r.tnear : kInfinity,
+                      r.direction,
+                      traceable ? r.tfar : -kInfinity,
+                      slab.inv_direction,
+                      static_cast<std::uint32_t>(i)};
+    });
+    buffers.triangles.assign(scene.triangles.begin(), scene.triangles.end());
+    std::vector<Triangle>& triangles = buffers.triangles;
 
-    ParallelDacrt tracer(scene, options, keys, triangles);
+    ParallelDacrt tracer(scene, options, keys, triangles, buffers.far_buffers);
     tracer.recurse(0, triangles.size(), bounds_of(triangles), records, 0);
 
     // Reproduce t, u, v of each winner with the same kernel.

@@ -10,6 +10,7 @@
 // direction, and skips a child for a ray whose closest hit is already nearer than the box.
 
 #include <cstddef>
+#include <memory>
 #include <span>
 
 #include "glint/flat_scene.h"
@@ -81,11 +82,33 @@ struct DacrtStats {
 DacrtStats trace_dacrt_reference(const FlatScene& scene, std::span<const Ray> rays,
                                  std::span<Hit> hits, const DacrtOptions& options = {});
 
+/// Buffers trace_dacrt reuses from one call to the next: a renderer keeps one and passes it
+/// every frame, so that after the first frame a frame of the same size allocates nothing
+/// (fresh multi-megabyte buffers cost page faults that serialise in the kernel). One trace
+/// at a time per workspace.
+class DacrtWorkspace {
+public:
+    DacrtWorkspace();
+    ~DacrtWorkspace();
+    DacrtWorkspace(const DacrtWorkspace&) = delete;
+    DacrtWorkspace& operator=(const DacrtWorkspace&) = delete;
+
+    struct Buffers;  // defined with the tracer
+    Buffers& buffers() { return *buffers_; }
+
+private:
+    std::unique_ptr<Buffers> buffers_;
+};
+
 /// The task-parallel tracer (oneTBB), with rays moved in memory as 48-byte records (after
 /// Afra 2012, "Incoherent ray tracing without acceleration structures"). Runs in the caller's
 /// task arena, so a tbb::global_control or task_arena limits its threads. Answers are
 /// bit-identical to trace_dacrt_reference and the oracle for any thread count.
 DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                        const DacrtOptions& options = {});
+
+/// The same, with buffers kept across calls.
+DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
+                       const DacrtOptions& options, DacrtWorkspace& workspace);
 
 }  // namespace glint
