@@ -102,6 +102,21 @@ TEST(ParallelDacrt, DegenerateScenesStayBoundedAndExact) {
     }
 }
 
+// A workspace reused across calls of different sizes and scenes gives the answers a fresh
+// one gives.
+TEST(ParallelDacrt, ReusedWorkspaceChangesNothing) {
+    DacrtWorkspace workspace;
+    for (std::size_t round = 0; round < 6; ++round) {
+        const std::size_t triangles = round % 2 ? 300 : 1200, count = 500 + 1700 * (round % 3);
+        const FlatScene flat = testing::make_soup(SoupKind::uniform, triangles, round);
+        const auto rays = testing::mixed_rays(flat, count, round + 100);
+        std::vector<Hit> fresh(rays.size()), reused(rays.size());
+        trace_dacrt(flat, rays, fresh, eager_spawning());
+        trace_dacrt(flat, rays, reused, eager_spawning(), workspace);
+        EXPECT_TRUE(testing::hits_identical(fresh, reused)) << "round " << round;
+    }
+}
+
 TEST(ParallelDacrt, InvalidRaysAndLimitsMatchTheReference) {
     const FlatScene flat = testing::make_soup(SoupKind::uniform, 500, 2);
     auto rays = testing::random_rays(3000, 5);
