@@ -75,6 +75,32 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The whole tracer with its leaves forced to one ISA (1 thread, warm workspace).
+void BM_DacrtIsa(benchmark::State& state, std::string scene_name, RayKind kind, Isa isa) {
+    if (!isa_supported(isa)) {
+        state.SkipWithError("this CPU does not support the ISA");
+        return;
+    }
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> hits(rays.size()), reference(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);
+    DacrtOptions options;
+    options.isa = isa;
+    DacrtWorkspace workspace;
+    tbb::task_arena arena(1);
+    arena.execute([&] { trace_dacrt(s.flat, rays, hits, options, workspace); });  // warm-up
+    for (auto _ : state) {
+        arena.execute([&] { trace_dacrt(s.flat, rays, hits, options, workspace); });
+        benchmark::DoNotOptimize(hits.data());
+    }
+    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+        state.SkipWithError("hits differ from the serial reference");
+    }
+    state.counters["rays_per_s"] = benchmark::Counter(
+        static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // Flattening alone: the part of a frame that does not depend on rays.
 void BM_Flatten(benchmark::State& state, std::string scene_name) {
     const BenchScene& s = bench_scene(scene_name);
@@ -173,9 +199,13 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
 
 void register_all() {
     for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
-        benchmark::RegisterBenchmark((std::string("leaf/") + std::string(to_string(isa))).c_str(),
-                                     BM_LeafKernel, isa)
+        const std::string isa_name(to_string(isa));
+        benchmark::RegisterBenchmark(("leaf/" + isa_name).c_str(), BM_LeafKernel, isa)
             ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(("dacrt-isa/dragon-room:4/reflect/" + isa_name).c_str(),
+                                     BM_DacrtIsa, std::string("dragon-room:4"), RayKind::reflect, isa)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
     }
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
