@@ -45,7 +45,7 @@ public:
 
     // Partitions the node's triangles in place and says where the halves meet.
     Split choose(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
-                       std::size_t depth) {
+                 std::size_t depth) {
         const std::span<Triangle> tris = range(tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();

@@ -63,7 +63,7 @@ struct DacrtOptions {
 
     /// trace_dacrt only: the split of the remaining triangles.
     DacrtSplit split = DacrtSplit::binned_sah;
-    /// Below this depth every split halves the triangles by index, so the depth is at most
+    /// From this depth on every split halves the triangles by index, so the depth is at most
     /// this plus log2(triangles) whatever the scene (an unbalanced SAH split could otherwise
     /// peel one triangle per level).
     std::size_t balanced_below_depth = 48;
