@@ -34,8 +34,9 @@ int run_trace(const TraceArgs& args) {
     }
     const auto threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
 
-    const Isa isa = *parse_isa(args.isa);
+    const Isa isa = *parse_isa(args.isa);  // CLI11 has checked the name
     if (!isa_supported(isa)) throw UsageError("--isa " + args.isa + ": this CPU does not support it");
+    const std::string isa_used(to_string(resolve_isa(isa)));
     const Scene scene = load_scene(args.scene);
     const std::vector<Ray> rays = read_rays(args.rays);
     if (rays.empty()) throw UsageError(args.rays + ": holds no rays: nothing to trace");
@@ -52,7 +53,7 @@ int run_trace(const TraceArgs& args) {
         trace_dacrt_reference(flat, rays, hits);
     } else {
         DacrtOptions options;
-        options.isa = *parse_isa(args.isa);
+        options.isa = isa;
         trace_dacrt(flat, rays, hits, options);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -69,7 +70,7 @@ int run_trace(const TraceArgs& args) {
                       "{\"rays\":%zu,\"hits\":%zu,\"triangles\":%zu,\"threads\":%zu,"
                       "\"trace_seconds\":%.6f,\"mrays_per_s\":%.4f,\"hash\":\"%s\",\"isa\":\"%s\"}",
                       rays.size(), hit_count, flat.size(), threads, seconds, mrays, digest.c_str(),
-                      std::string(to_string(resolve_isa(isa))).c_str());
+                      isa_used.c_str());
         std::cout << line << '\n';
     } else {
         std::snprintf(line, sizeof line,
@@ -77,7 +78,8 @@ int run_trace(const TraceArgs& args) {
                       "threads    %zu\ntracer     %s (isa %s)\nseconds    %.6f (flatten + trace)\n"
                       "rate       %.3f Mrays/s\nhash       %s (SHA-256 of %s)\n",
                       scene.name.c_str(), flat.size(), rays.size(), hit_count, threads,
-                      args.tracer.c_str(), std::string(to_string(resolve_isa(isa))).c_str(), seconds, mrays, digest.c_str(), args.out.c_str());
+                      args.tracer.c_str(), isa_used.c_str(), seconds, mrays, digest.c_str(),
+                      args.out.c_str());
         std::cout << line;
     }
     return 0;

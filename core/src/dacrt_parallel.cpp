@@ -89,6 +89,7 @@ struct DacrtWorkspace::Buffers {
     std::vector<RayRecord> records;
     std::vector<Triangle> triangles;
     RayBufferPool far_buffers;
+    tbb::enumerable_thread_specific<simd::LeafBlock> leaf_blocks;  // per-thread leaf scratch
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
         if (n > key_capacity) {
@@ -108,14 +109,16 @@ class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
                   std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles,
-                  RayBufferPool& far_buffers)
+                  RayBufferPool& far_buffers,
+                  tbb::enumerable_thread_specific<simd::LeafBlock>& leaf_blocks)
         : scene_(scene),
           options_(options),
           kernel_(simd::leaf_kernel(resolve_isa(options.isa))),
           keys_(keys),
           triangles_(triangles),
           splitter_(triangles, options),
-          far_buffers_(far_buffers) {}
+          far_buffers_(far_buffers),
+          leaf_blocks_(leaf_blocks) {}
 
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
                  std::span<RayRecord> rays, std::size_t depth) {
@@ -201,7 +204,7 @@ private:
         ++stats.leaves;
         stats.pair_tests += rays.size() * (tri_end - tri_begin);
         // The leaf's triangles as SoA, gathered once for all its rays (per-task scratch).
-        simd::LeafBlock& block = blocks_.local();
+        simd::LeafBlock& block = leaf_blocks_.local();
         block.gather(scene_, range(tri_begin, tri_end));
         for (RayRecord& r : rays) {
             std::atomic<std::uint64_t>& key = keys_[r.id];
@@ -228,8 +231,8 @@ private:
     std::vector<Triangle>& triangles_;
     TriangleSplitter splitter_;
     RayBufferPool& far_buffers_;
+    tbb::enumerable_thread_specific<simd::LeafBlock>& leaf_blocks_;
     tbb::enumerable_thread_specific<DacrtStats> stats_;
-    tbb::enumerable_thread_specific<simd::LeafBlock> blocks_;
 };
 
 }  // namespace
@@ -248,7 +251,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         throw std::invalid_argument("trace_dacrt: this CPU does not support " +
                                     std::string(to_string(options.isa)));
     }
-    DacrtWorkspace::Buffers& buffers = workspace.buffers();
+    DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
     // One key and one record per ray, written in parallel. Keys start at (tfar, miss). An
     // untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it
@@ -272,7 +275,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     buffers.triangles.assign(scene.triangles.begin(), scene.triangles.end());
     std::vector<Triangle>& triangles = buffers.triangles;
 
-    ParallelDacrt tracer(scene, options, keys, triangles, buffers.far_buffers);
+    ParallelDacrt tracer(scene, options, keys, triangles, buffers.far_buffers, buffers.leaf_blocks);
     tracer.recurse(0, triangles.size(), bounds_of(triangles), records, 0);
 
     // Reproduce t, u, v of each winner with the same kernel.

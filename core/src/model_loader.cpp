@@ -159,10 +159,19 @@ std::string describe_signal(int sig) {
 
 }  // namespace
 
-bool is_supported_model_extension(const std::filesystem::path& path) {
+namespace {
+
+std::string lowercase_extension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+}  // namespace
+
+bool is_supported_model_extension(const std::filesystem::path& path) {
+    const std::string ext = lowercase_extension(path);
     for (const char* ok : {".ply", ".obj", ".gltf", ".glb", ".stl", ".off"}) {
         if (ext == ok) return true;
     }
@@ -180,10 +189,7 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
     }
     const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
     if (file_bytes == 0) throw ModelError(name + ": the file is empty");
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".ply") check_ply_header(path);
+    if (lowercase_extension(path) == ".ply") check_ply_header(path);
     const std::chrono::seconds timeout =
         options.timeout.count() > 0
             ? options.timeout
