@@ -32,8 +32,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(assimp 5.2 REQUIRED)  # Debian's 5.2.5 reports itself as 5.2.4
 find_package(OpenSSL REQUIRED)     # SHA-256 for hit digests
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)  # PNG files (Debian's libstb-dev)
+# glvnd: libOpenGL for GL itself, libEGL for headless contexts (no GLX loader needed).
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(glfw3 3.3 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(app)
 
 if(GLINT_BUILD_TESTS)

@@ -3,16 +3,23 @@
 add_library(glint_core
     src/ascii_ply.cpp
     src/builtin_scenes.cpp
+    src/camera_matrices.cpp
     src/camera_rays.cpp
     src/dacrt_parallel.cpp
     src/dacrt_reference.cpp
+    src/draw_ray.cpp
     src/flat_scene.cpp
+    src/half.cpp
+    src/image.cpp
     src/isa.cpp
     src/model_loader.cpp
     src/model_stream.cpp
     src/oracle.cpp
+    src/reference_renderer.cpp
+    src/reflection_rays.cpp
     src/ray_file.cpp
     src/scene.cpp
+    src/shading.cpp
     src/simd/leaf_avx2.cpp
     src/simd/leaf_avx512.cpp
     src/simd/leaf_block.cpp
@@ -25,4 +32,4 @@ target_compile_definitions(glint_core PRIVATE
     GLINT_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(glint_core
     PUBLIC Eigen3::Eigen TBB::tbb
-    PRIVATE glint::flags assimp::assimp OpenSSL::Crypto)
+    PRIVATE glint::flags assimp::assimp OpenSSL::Crypto PkgConfig::STB)

@@ -1,5 +1,7 @@
 #include "glint/camera_rays.h"
 
+#include "glint/reflection_rays.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -91,22 +93,21 @@ std::vector<Ray> secondary_rays(const FlatScene& scene, std::span<const Ray> pri
         if (!hit.is_hit()) continue;
         const FullTriangle& tri = scene.full[hit.prim];
         if (!(scene.materials[tri.material].reflectivity > 0)) continue;
-        const Vec3 d = primary[i].direction;
-        Vec3 ng = normalize(tri.ng);
-        if (dot(ng, d) > 0) ng = -ng;  // geometric normal on the incoming side
-        const Vec3 n = hit_normal(tri, hit);
-
         Ray r;
-        r.origin = hit_position(tri, hit) + ng * kSecondaryOffset;
         if (kind == SecondaryKind::reflect) {
-            r.direction = d - n * (2.0f * dot(d, n));
+            r = reflected_ray(scene, primary[i], hit);
         } else {
+            const Vec3 d = primary[i].direction;
+            Vec3 ng = normalize(tri.ng);
+            if (dot(ng, d) > 0) ng = -ng;  // geometric normal on the incoming side
+            const Vec3 n = hit_normal(tri, hit);
             std::uint64_t state = seed ^ (0xD1B54A32D192ED03ull * (primary[i].id + 1ull));
             const float r1 = uniform01(state), r2 = uniform01(state);
+            r.origin = hit_position(tri, hit) + ng * kSecondaryOffset;
             r.direction = cosine_sample(dot(n, ng) < 0 ? -n : n, r1, r2);
+            r.tnear = 0.0f;
+            r.tfar = kInfinity;
         }
-        r.tnear = 0.0f;
-        r.tfar = kInfinity;
         r.id = static_cast<std::uint32_t>(out.size());
         out.push_back(r);
     }

@@ -51,6 +51,10 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Instance> instances;
     Camera camera;
+    /// The one point light of the shading model (glint/shading.h), world space.
+    Vec3 light_position{0.0f, 4.5f, 1.0f};
+    /// Linear RGB of rays that leave the scene, seen directly or in a reflection.
+    Vec3 background{0.02f, 0.02f, 0.03f};
 
     /// Triangles flatten() produces (instances x faces).
     std::size_t triangle_count() const;
