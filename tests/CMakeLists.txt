@@ -9,6 +9,7 @@ add_dependencies(glint_test_support glint)
 # Tests that need nothing but the build.
 add_executable(glint_tests
     cli_test.cpp
+    frame_cpu_test.cpp
     intersect_test.cpp
     leaf_kernel_test.cpp
     model_loader_test.cpp
@@ -31,6 +32,20 @@ target_compile_definitions(glint_dragon_tests PRIVATE
 target_link_libraries(glint_dragon_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
 gtest_discover_tests(glint_dragon_tests DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED dragons LABELS dragon TIMEOUT 1200)
+
+# The GL frame under headless EGL (Mesa's llvmpipe where there is no GPU).
+add_library(glint_gl_test_support STATIC gl_test_support.cpp)
+target_link_libraries(glint_gl_test_support PUBLIC glint_test_support glint::render glint::flags)
+target_compile_definitions(glint_gl_test_support PUBLIC
+    GLINT_TEST_ARTIFACTS_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-artifacts"
+    GLINT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+add_executable(glint_render_tests render_test.cpp)
+target_link_libraries(glint_render_tests PRIVATE glint_gl_test_support glint::flags GTest::gtest_main)
+gtest_discover_tests(glint_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl TIMEOUT 600)
+add_executable(glint_render_dragon_tests render_dragon_test.cpp)
+target_link_libraries(glint_render_dragon_tests PRIVATE glint_gl_test_support glint::flags GTest::gtest_main)
+gtest_discover_tests(glint_render_dragon_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED dragons LABELS "gl;dragon" TIMEOUT 600)
 
 # GCC 12 warns falsely about std::string concatenation at -O2 (-Wrestrict, GCC PR 105329).
 set_source_files_properties(model_loader_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)

@@ -18,7 +18,8 @@ std::uint32_t snorm10(float c) {
     return static_cast<std::uint32_t>(code) & 0x3FFu;
 }
 
-float from_snorm10(std::uint32_t bits) {
+float from_snorm10(std::uint32_t field) {
+    const std::uint32_t bits = field & 0x3FFu;
     const std::int32_t code = (bits & 0x200u) ? static_cast<std::int32_t>(bits) - 1024
                                                : static_cast<std::int32_t>(bits);
     return std::max(static_cast<float>(code) / 511.0f, -1.0f);
