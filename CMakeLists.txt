@@ -38,6 +38,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)  # PNG files (Debian's libst
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # the viewer's overlay (libimgui-dev)
 
 add_subdirectory(core)
 add_subdirectory(render)

@@ -15,5 +15,7 @@ struct Command {
 Command add_trace_command(CLI::App& app);
 Command add_rays_command(CLI::App& app);
 Command add_hash_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
+Command add_view_command(CLI::App& app);
 
 }  // namespace glint::app

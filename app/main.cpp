@@ -12,7 +12,13 @@ int main(int argc, char** argv) {
     CLI::App app{"Glint: ray-traced reflections by divide-and-conquer ray tracing", "glint"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "glint 0.1.0");
+    // -c FILE works before or after the command (fallthrough); the file's [render] or [view]
+    // section holds that command's options, as name = value lines (TOML).
+    app.set_config("-c,--config", "", "read options from a TOML file: a [render] or [view] section of name = value lines");
+    app.fallthrough();
     const glint::app::Command commands[] = {
+        glint::app::add_view_command(app),
+        glint::app::add_render_command(app),
         glint::app::add_trace_command(app),
         glint::app::add_rays_command(app),
         glint::app::add_hash_command(app),

@@ -1,6 +1,7 @@
 # glint_core: scenes, files and the tracers. No OpenGL here, so it builds, tests and
 # benchmarks on any machine.
 add_library(glint_core
+    src/animation.cpp
     src/ascii_ply.cpp
     src/builtin_scenes.cpp
     src/camera_matrices.cpp

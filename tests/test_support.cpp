@@ -227,8 +227,10 @@ std::filesystem::path fresh_temp_dir(const std::string& name) {
     return dir;
 }
 
-CommandResult run_glint(const std::string& args) {
-    const std::string command = std::string("'") + GLINT_EXE + "' " + args + " 2>&1";
+CommandResult run_glint(const std::string& args) { return run_glint_wrapped("", args); }
+
+CommandResult run_glint_wrapped(const std::string& wrapper, const std::string& args) {
+    const std::string command = wrapper + (wrapper.empty() ? "" : " ") + "'" + GLINT_EXE + "' " + args + " 2>&1";
     CommandResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return result;

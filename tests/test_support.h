@@ -59,6 +59,8 @@ struct CommandResult {
 
 /// Runs the built glint executable with the given arguments (a shell word list).
 CommandResult run_glint(const std::string& args);
+/// The same, started by a wrapper command ("env -u DISPLAY", "xvfb-run -a").
+CommandResult run_glint_wrapped(const std::string& wrapper, const std::string& args);
 
 /// Writes text to a file.
 void write_text(const std::filesystem::path& path, const std::string& text);
