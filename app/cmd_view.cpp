@@ -1,5 +1,6 @@
 // glint view: the full pipeline in a window, on a moving scene, with an overlay.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>

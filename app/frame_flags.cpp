@@ -2,6 +2,7 @@
 
 #include "glint/builtin_scenes.h"
 #include "glint/isa.h"
+#include "glint/splitmix.h"
 
 namespace glint::app {
 
@@ -49,12 +50,10 @@ render::RenderOptions FrameFlags::render_options() const {
 Animation FrameFlags::animation() const { return *parse_animation(animate); }
 
 double FrameFlags::seconds(std::uint64_t frame) const {
-    // SplitMix64 of the seed, as a start time in [0, 60) s.
-    std::uint64_t z = seed + 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    const double start = seed == 0 ? 0.0 : static_cast<double>(z >> 11) * 0x1p-53 * 60.0;
+    // A start time in [0, 60) s drawn from the seed.
+    std::uint64_t state = seed;
+    const double start =
+        seed == 0 ? 0.0 : static_cast<double>(splitmix64(state) >> 11) * 0x1p-53 * 60.0;
     return start + static_cast<double>(frame) / fps;
 }
 

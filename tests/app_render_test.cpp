@@ -20,7 +20,7 @@ using testing::run_glint;
 class AppRender : public ::testing::Test {
 protected:
     void SetUp() override { dir_ = testing::fresh_temp_dir("app-render"); }
-    std::string path(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+    std::string path(const std::string& name) const { return testing::shell_quoted(dir_ / name); }
     std::filesystem::path dir_;
 };
 

@@ -16,7 +16,7 @@ using testing::run_glint;
 class Cli : public ::testing::Test {
 protected:
     void SetUp() override { dir_ = testing::fresh_temp_dir("cli"); }
-    std::string path(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+    std::string path(const std::string& name) const { return testing::shell_quoted(dir_ / name); }
     std::filesystem::path dir_;
 };
 

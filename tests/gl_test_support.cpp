@@ -38,4 +38,13 @@ render::EglContext& gl_context() {
     return ::testing::AssertionFailure() << summary.str() << "; images in " << dir.string();
 }
 
+void expect_matches_golden(const Image& frame, const std::string& file) {
+    const std::filesystem::path golden = std::filesystem::path(GLINT_GOLDEN_DIR) / file;
+    if (const char* refresh = std::getenv("GLINT_REFRESH_GOLDEN"); refresh && *refresh == '1') {
+        write_png(golden, frame);
+        GTEST_SKIP() << "rewrote " << golden;
+    }
+    EXPECT_TRUE(images_match("golden-" + golden.stem().string(), frame, read_png(golden), 2, 0.995));
+}
+
 }  // namespace glint::testing

@@ -24,4 +24,8 @@ render::EglContext& gl_context();
                                         double min_fraction,
                                         std::span<const std::uint8_t> excluded = {});
 
+/// Compares `frame` with tests/golden/FILE (within 2/255 on 99.5% of the pixels), or, when
+/// GLINT_REFRESH_GOLDEN=1 (scripts/refresh-golden), rewrites FILE and skips the test.
+void expect_matches_golden(const Image& frame, const std::string& file);
+
 }  // namespace glint::testing

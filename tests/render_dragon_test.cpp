@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
 #include "gl_test_support.h"
 #include "glint/builtin_scenes.h"
 #include "glint/reference_renderer.h"
@@ -42,14 +40,7 @@ TEST(GoldenImagesDragon, DragonRoomMatchesItsGoldenFrame) {
     Camera camera = scene.camera;
     camera.width = 160;
     camera.height = 90;
-    const Image frame = gl_frame(scene, camera, 1);
-    const std::filesystem::path golden =
-        std::filesystem::path(GLINT_GOLDEN_DIR) / "dragon-room-4-160x90.png";
-    if (const char* refresh = std::getenv("GLINT_REFRESH_GOLDEN"); refresh && *refresh == '1') {
-        write_png(golden, frame);
-        GTEST_SKIP() << "rewrote " << golden;
-    }
-    EXPECT_TRUE(testing::images_match("golden-dragon-room-4", frame, read_png(golden), 2, 0.995));
+    testing::expect_matches_golden(gl_frame(scene, camera, 1), "dragon-room-4-160x90.png");
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 
 #include "gl_test_support.h"
 #include "glint/builtin_scenes.h"
@@ -39,6 +38,22 @@ RenderOptions blocking(int bounces = 1) {
     o.use_pbo = false;
     o.bounces = bounces;
     return o;
+}
+
+RenderOptions with_pbo() {
+    RenderOptions o = blocking();
+    o.use_pbo = true;
+    return o;
+}
+
+::testing::AssertionResult same_records(const DrawRayBatch& a, const DrawRayBatch& b) {
+    if (a.records.size() != b.records.size()) {
+        return ::testing::AssertionFailure() << a.records.size() << " records against " << b.records.size();
+    }
+    if (std::memcmp(a.records.data(), b.records.data(), a.records.size() * sizeof(DrawRay)) != 0) {
+        return ::testing::AssertionFailure() << "the records differ";
+    }
+    return ::testing::AssertionSuccess();
 }
 
 Image render_frame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
@@ -136,18 +151,12 @@ TEST(Readback, PixelBuffersGiveTheBlockingFrameOnAStillScene) {
     const Scene scene = make_default_scene();
     const Camera camera = sized(scene, 320, 180);
     testing::gl_context();
-    RenderOptions pbo = blocking();
-    pbo.use_pbo = true;
-    Renderer with_pbo(pbo), without(blocking());
+    Renderer pbo(with_pbo()), without(blocking());
     for (int frame = 0; frame < 3; ++frame) {
-        with_pbo.render(scene, camera);
+        pbo.render(scene, camera);
         without.render(scene, camera);
-        const Image a = with_pbo.read_image(), b = without.read_image();
-        EXPECT_EQ(a.rgb, b.rgb) << "frame " << frame;
-        const auto& ra = with_pbo.draw_rays(0).records;
-        const auto& rb = without.draw_rays(0).records;
-        ASSERT_EQ(ra.size(), rb.size());
-        EXPECT_EQ(std::memcmp(ra.data(), rb.data(), ra.size() * sizeof(DrawRay)), 0);
+        EXPECT_EQ(pbo.read_image().rgb, without.read_image().rgb) << "frame " << frame;
+        EXPECT_TRUE(same_records(pbo.draw_rays(0), without.draw_rays(0))) << "frame " << frame;
     }
 }
 
@@ -156,16 +165,28 @@ TEST(Readback, PixelBuffersTraceThePreviousFramesGBuffer) {
     Camera first = sized(scene, 320, 180), second = first;
     second.eye = {first.eye.x + 0.7f, first.eye.y - 0.3f, first.eye.z};
     testing::gl_context();
-    RenderOptions pbo = blocking();
-    pbo.use_pbo = true;
-    Renderer with_pbo(pbo), without(blocking());
-    with_pbo.render(scene, first);  // the first frame waits for its own G-buffer
-    with_pbo.render(scene, second);  // traces the first camera's G-buffer
+    Renderer pbo(with_pbo()), without(blocking());
+    pbo.render(scene, first);   // the first frame waits for its own G-buffer
+    pbo.render(scene, second);  // traces the first camera's G-buffer
     without.render(scene, first);
-    const auto& lagged = with_pbo.draw_rays(0).records;
-    const auto& expected = without.draw_rays(0).records;
-    ASSERT_EQ(lagged.size(), expected.size());
-    EXPECT_EQ(std::memcmp(lagged.data(), expected.data(), lagged.size() * sizeof(DrawRay)), 0);
+    EXPECT_TRUE(same_records(pbo.draw_rays(0), without.draw_rays(0)));
+}
+
+TEST(Readback, TurningReflectionsBackOnNeverTracesAnOldGBuffer) {
+    const Scene scene = make_default_scene();
+    Camera first = sized(scene, 320, 180), second = first;
+    second.eye = {first.eye.x + 0.7f, first.eye.y - 0.3f, first.eye.z};
+    testing::gl_context();
+    Renderer pbo(with_pbo()), without(blocking());
+    pbo.render(scene, first);
+    RenderOptions off = with_pbo();
+    off.bounces = 0;
+    pbo.set_options(off);
+    pbo.render(scene, second);
+    pbo.set_options(with_pbo());
+    pbo.render(scene, second);  // must wait for its own G-buffer, not trace the first camera's
+    without.render(scene, second);
+    EXPECT_TRUE(same_records(pbo.draw_rays(0), without.draw_rays(0)));
 }
 
 TEST(Interlace, EveryPixelIsTracedOnceInNFrames) {
@@ -294,13 +315,8 @@ TEST(GlObjects, AreMoveOnlyOwners) {
 // them (scripts/refresh-golden).
 TEST(GoldenImages, DefaultSceneMatchesItsGoldenFrame) {
     const Scene scene = make_default_scene();
-    const Image frame = render_frame(scene, sized(scene, 160, 90), blocking());
-    const std::filesystem::path golden = std::filesystem::path(GLINT_GOLDEN_DIR) / "default-160x90.png";
-    if (const char* refresh = std::getenv("GLINT_REFRESH_GOLDEN"); refresh && *refresh == '1') {
-        write_png(golden, frame);
-        GTEST_SKIP() << "rewrote " << golden;
-    }
-    EXPECT_TRUE(testing::images_match("golden-default", frame, read_png(golden), 2, 0.995));
+    testing::expect_matches_golden(render_frame(scene, sized(scene, 160, 90), blocking()),
+                                   "default-160x90.png");
 }
 
 }  // namespace

@@ -227,6 +227,13 @@ std::filesystem::path fresh_temp_dir(const std::string& name) {
     return dir;
 }
 
+std::string shell_quoted(const std::filesystem::path& path) {
+    std::string word = "'";  // appended piecewise: GCC 12 warns falsely on a + chain (PR 105329)
+    word += path.string();
+    word += '\'';
+    return word;
+}
+
 CommandResult run_glint(const std::string& args) { return run_glint_wrapped("", args); }
 
 CommandResult run_glint_wrapped(const std::string& wrapper, const std::string& args) {

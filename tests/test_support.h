@@ -57,6 +57,9 @@ struct CommandResult {
     std::string output;
 };
 
+/// A path as one shell word, in single quotes (for run_glint's argument strings).
+std::string shell_quoted(const std::filesystem::path& path);
+
 /// Runs the built glint executable with the given arguments (a shell word list).
 CommandResult run_glint(const std::string& args);
 /// The same, started by a wrapper command ("env -u DISPLAY", "xvfb-run -a").

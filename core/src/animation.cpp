@@ -15,13 +15,17 @@ constexpr std::array<std::pair<Animation, std::string_view>, 4> kNames = {{
 
 bool is_room(const Mesh& mesh) { return mesh.name.rfind("room-", 0) == 0; }
 
-Vec3 mesh_centre(const Mesh& mesh) {
-    Vec3 lo = mesh.positions.front(), hi = lo;
+struct Bounds {
+    Vec3 lo, hi;
+};
+
+Bounds mesh_bounds(const Mesh& mesh) {
+    Bounds b{mesh.positions.front(), mesh.positions.front()};
     for (const Vec3& p : mesh.positions) {
-        lo = min(lo, p);
-        hi = max(hi, p);
+        b.lo = min(b.lo, p);
+        b.hi = max(b.hi, p);
     }
-    return (lo + hi) * 0.5f;
+    return b;
 }
 
 }  // namespace
@@ -43,16 +47,10 @@ std::string_view to_string(Animation animation) {
 std::string animation_names() { return "none, turn, wave, orbit"; }
 
 void animate(const Scene& base, Animation animation, double seconds, Scene& out) {
-    const bool fresh = out.meshes.size() != base.meshes.size() ||
-                       out.instances.size() != base.instances.size();
-    if (fresh || animation == Animation::wave) {
-        if (fresh) {
-            out = base;
-        } else {
-            for (std::size_t m = 0; m < base.meshes.size(); ++m) {
-                out.meshes[m].positions = base.meshes[m].positions;
-            }
-        }
+    // Only transforms (turn, orbit) or moving meshes' positions (wave) change from call to
+    // call; every one of them is rewritten below, so a copy is needed only the first time.
+    if (out.meshes.size() != base.meshes.size() || out.instances.size() != base.instances.size()) {
+        out = base;
     }
     const float t = static_cast<float>(seconds);
     for (std::size_t i = 0; i < base.instances.size(); ++i) {
@@ -61,15 +59,17 @@ void animate(const Scene& base, Animation animation, double seconds, Scene& out)
         Instance& target = out.instances[i];
         target.transform = source.transform;
         if (is_room(mesh) || mesh.positions.empty()) continue;
-        const Vec3 c = mesh_centre(mesh);
-        const Eigen::Vector3f centre(c.x, c.y, c.z);
         Eigen::Affine3f motion = Eigen::Affine3f::Identity();
         switch (animation) {
-            case Animation::turn:
+            case Animation::turn: {
+                const Bounds bounds = mesh_bounds(mesh);
+                const Vec3 c = (bounds.lo + bounds.hi) * 0.5f;
+                const Eigen::Vector3f centre(c.x, c.y, c.z);
                 motion = Eigen::Translation3f(centre) *
                          Eigen::AngleAxisf(0.6f * t, Eigen::Vector3f::UnitY()) *
                          Eigen::Translation3f(-centre);
                 break;
+            }
             case Animation::orbit:
                 motion = Eigen::Translation3f(1.5f * std::sin(0.5f * t), 0.25f * (1 - std::cos(t)),
                                               1.0f * (std::cos(0.5f * t) - 1.0f));
@@ -83,13 +83,9 @@ void animate(const Scene& base, Animation animation, double seconds, Scene& out)
     if (animation == Animation::wave) {
         for (std::size_t m = 0; m < base.meshes.size(); ++m) {
             const Mesh& mesh = base.meshes[m];
-            if (is_room(mesh)) continue;
-            Vec3 lo = mesh.positions.front(), hi = lo;
-            for (const Vec3& p : mesh.positions) {
-                lo = min(lo, p);
-                hi = max(hi, p);
-            }
-            const float size = length(hi - lo);
+            if (is_room(mesh) || mesh.positions.empty()) continue;
+            const Bounds bounds = mesh_bounds(mesh);
+            const float size = length(bounds.hi - bounds.lo);
             const float amplitude = 0.02f * size, wavelength = 0.5f * size;
             for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
                 const Vec3 p = mesh.positions[v];

@@ -1,6 +1,7 @@
 #include "glint/camera_rays.h"
 
 #include "glint/reflection_rays.h"
+#include "glint/splitmix.h"
 
 #include <cmath>
 #include <numbers>
@@ -54,14 +55,6 @@ Vec3 hit_normal(const FullTriangle& tri, const Hit& hit) {
 }
 
 namespace {
-
-// SplitMix64: a counter-based generator, so each pixel's numbers depend only on (seed, pixel).
-std::uint64_t splitmix64(std::uint64_t& state) {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
 
 float uniform01(std::uint64_t& state) {  // [0, 1) with 24 random bits
     return static_cast<float>(splitmix64(state) >> 40) * (1.0f / 16777216.0f);

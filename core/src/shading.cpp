@@ -22,7 +22,7 @@ float srgb_to_linear(float srgb) {
 }
 
 std::uint8_t encode_srgb8(float linear) {
-    // NaN fails every comparison in clamp's callee chain, so map it to black first.
+    // std::clamp passes NaN through, and lround(NaN) is undefined: map NaN to black first.
     const float value = std::isnan(linear) ? 0.0f : linear_to_srgb(linear);
     return static_cast<std::uint8_t>(std::lround(value * 255.0f));
 }

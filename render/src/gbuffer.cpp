@@ -15,6 +15,17 @@ std::string gbuffer_output_declarations() {
     return text;
 }
 
+void read_channel(const GBuffer& gbuffer, std::size_t channel, std::uintptr_t destination) {
+    const GBufferChannel& c = kGBufferChannels.at(channel);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glNamedFramebufferReadBuffer(gbuffer.framebuffer(),
+                                 GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(channel));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gbuffer.framebuffer());
+    glReadPixels(0, 0, gbuffer.width(), gbuffer.height(), c.read_format, c.read_type,
+                 reinterpret_cast<void*>(destination));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+}
+
 void check_framebuffer(GLuint framebuffer, const std::string& name) {
     const GLenum status = glCheckNamedFramebufferStatus(framebuffer, GL_FRAMEBUFFER);
     if (status == GL_FRAMEBUFFER_COMPLETE) return;

@@ -12,21 +12,13 @@ std::size_t total_bytes(int width, int height) {
     return bytes;
 }
 
-// Reads every channel of `gbuffer`, packed one after the other from `base`: an address in
-// client memory when no pack buffer is bound, an offset into the PBO (base 0) when one is.
+// Reads every channel of `gbuffer`, packed one after the other from `base` (see read_channel).
 void read_channels(const GBuffer& gbuffer, std::uintptr_t base) {
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, gbuffer.framebuffer());
     std::size_t offset = 0;
     for (std::size_t i = 0; i < kGBufferChannels.size(); ++i) {
-        const GBufferChannel& c = kGBufferChannels[i];
-        glNamedFramebufferReadBuffer(gbuffer.framebuffer(),
-                                     GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
-        glReadPixels(0, 0, gbuffer.width(), gbuffer.height(), c.read_format, c.read_type,
-                     reinterpret_cast<void*>(base + offset));
-        offset += channel_bytes(c, gbuffer.width(), gbuffer.height());
+        read_channel(gbuffer, i, base + offset);
+        offset += channel_bytes(kGBufferChannels[i], gbuffer.width(), gbuffer.height());
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
 }
 
 GBufferView make_view(int width, int height, const std::uint8_t* data) {

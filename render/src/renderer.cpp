@@ -130,7 +130,11 @@ struct Renderer::Impl {
             gbuffer = std::make_unique<GBuffer>(gw, gh);
             rbuffers.clear();
         }
-        if (!readback || readback->uses_pbo() != options.use_pbo) {
+        if (options.bounces == 0) {
+            // Nothing is read back; drop the PBOs so that turning reflections on again never
+            // traces a G-buffer left from before.
+            readback.reset();
+        } else if (!readback || readback->uses_pbo() != options.use_pbo) {
             readback = std::make_unique<GBufferReadback>(options.use_pbo);
         }
         const auto bounces = static_cast<std::size_t>(options.bounces);
@@ -247,7 +251,6 @@ struct Renderer::Impl {
     }
 
     void render(const Scene& scene, const Camera& camera) {
-        validate(options);
         const Clock::time_point frame_start = Clock::now();
         FrameTimings t;
         t.frame = frame;
@@ -368,13 +371,8 @@ int Renderer::gbuffer_height() const { return impl_->gbuffer ? impl_->gbuffer->h
 
 std::vector<std::uint16_t> Renderer::read_gbuffer_channel(std::size_t channel) const {
     const GBuffer& g = *impl_->gbuffer;
-    const GBufferChannel& c = kGBufferChannels.at(channel);
-    std::vector<std::uint16_t> data(channel_bytes(c, g.width(), g.height()) / 2);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glNamedFramebufferReadBuffer(g.framebuffer(), GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(channel));
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.framebuffer());
-    glReadPixels(0, 0, g.width(), g.height(), c.read_format, c.read_type, data.data());
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    std::vector<std::uint16_t> data(channel_bytes(kGBufferChannels.at(channel), g.width(), g.height()) / 2);
+    read_channel(g, channel, reinterpret_cast<std::uintptr_t>(data.data()));
     check_gl("reading a G-buffer channel");
     return data;
 }

@@ -23,7 +23,7 @@ std::string_view to_string(Animation animation);
 std::string animation_names();
 
 /// Writes into `out` the scene `base` at `seconds` of `animation`. `out` may hold the result
-/// of an earlier call with the same base (then only what moves is rewritten). The room's
+/// of an earlier call with the same base and animation: then only what moves is rewritten. The room's
 /// walls (meshes named "room-...") never move.
 void animate(const Scene& base, Animation animation, double seconds, Scene& out);
 

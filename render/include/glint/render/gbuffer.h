@@ -3,6 +3,7 @@
 // attachments, the fragment shader's outputs and the readback formats.
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "glint/render/gl_object.h"
@@ -54,6 +55,10 @@ private:
     Texture2D depth_;
     Framebuffer framebuffer_;
 };
+
+/// glReadPixels of one channel, tightly packed, rows bottom-up, to `destination`: an address
+/// in client memory when no pixel pack buffer is bound, an offset into it when one is.
+void read_channel(const GBuffer& gbuffer, std::size_t channel, std::uintptr_t destination);
 
 /// Throws GlError naming `name` and the status if the framebuffer is not complete.
 void check_framebuffer(GLuint framebuffer, const std::string& name);
