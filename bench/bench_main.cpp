@@ -10,6 +10,8 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <bit>
 #include <cstring>
 #include <memory>
 #include <thread>
@@ -21,7 +23,7 @@
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 #include "glint/isa.h"
-#include "simd/leaf_block.h"
+#include "simd/kernels.h"
 
 namespace glint::bench {
 namespace {
@@ -165,8 +167,8 @@ void register_embree(const char* scene, RayKind kind, int cores) {
 }
 #endif
 
-// The leaf kernel alone, per ISA: one ray against a block of 64 dragon triangles, for 4096
-// rays aimed at the block (so the kernel does real work, hits included). Rate: pair tests/s.
+// The leaf kernel alone, per ISA: 4,096 rays (in the lanes) against 64 dragon triangles, all
+// pairs, with the rays aimed at the triangles so that the hit path runs too.
 void BM_LeafKernel(benchmark::State& state, Isa isa) {
     if (!isa_supported(isa)) {
         state.SkipWithError("this CPU does not support the ISA");
@@ -175,24 +177,23 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
     const BenchScene& s = bench_scene("dragon-room:4");
     constexpr std::size_t kTriangles = 64, kRays = 4096;
     const std::span<const Triangle> tris(s.flat.triangles.data() + 5000, kTriangles);
-    simd::LeafBlock block;
-    block.gather(s.flat, tris);
-    std::vector<Ray> rays(kRays);
+    simd::RayStreamStorage storage;
+    const simd::RayStream stream = storage.view(kRays);
     for (std::size_t i = 0; i < kRays; ++i) {
         const FullTriangle& t = s.flat.full[tris[i % kTriangles].id];
-        rays[i].origin = {0.5f, 1.5f, 3.0f};
-        rays[i].direction = (t.centroid - rays[i].origin) + t.e1 * (0.001f * float(i % 7));
+        Ray r;
+        r.origin = {0.5f, 1.5f, 3.0f};
+        r.direction = (t.centroid - r.origin) + t.e1 * (0.001f * float(i % 7));
+        simd::store_ray(stream, i, r, static_cast<std::uint32_t>(i));
     }
-    const simd::LeafKernel kernel = simd::leaf_kernel(isa);
-    std::size_t hits = 0;
+    std::vector<float> best_t(kRays + simd::kMaxLanes), best_prim(best_t.size());
+    const simd::LeafKernel kernel = simd::kernels(isa).leaf;
     for (auto _ : state) {
-        for (const Ray& r : rays) {
-            Hit best;
-            kernel(block, r.origin, r.direction, r.tnear, best);
-            hits += best.is_hit();
-        }
+        std::fill(best_t.begin(), best_t.end(), kInfinity);
+        std::fill(best_prim.begin(), best_prim.end(), std::bit_cast<float>(kMissPrim));
+        kernel(stream, tris, s.flat.full.data(), {best_t.data(), best_prim.data()});
+        benchmark::DoNotOptimize(best_prim.data());
     }
-    benchmark::DoNotOptimize(hits);
     state.counters["pairs_per_s"] = benchmark::Counter(
         static_cast<double>(kTriangles * kRays), benchmark::Counter::kIsIterationInvariantRate);
 }

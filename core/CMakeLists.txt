@@ -21,11 +21,11 @@ add_library(glint_core
     src/ray_file.cpp
     src/scene.cpp
     src/shading.cpp
-    src/simd/leaf_avx2.cpp
-    src/simd/leaf_avx512.cpp
-    src/simd/leaf_block.cpp
-    src/simd/leaf_scalar.cpp
-    src/simd/leaf_sse4.cpp
+    src/simd/kernels.cpp
+    src/simd/kernels_avx2.cpp
+    src/simd/kernels_avx512.cpp
+    src/simd/kernels_scalar.cpp
+    src/simd/kernels_sse4.cpp
 )
 add_library(glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC include PRIVATE src)

@@ -11,7 +11,7 @@ add_executable(glint_tests
     cli_test.cpp
     frame_cpu_test.cpp
     intersect_test.cpp
-    leaf_kernel_test.cpp
+    simd_kernels_test.cpp
     model_loader_test.cpp
     parallel_determinism_test.cpp
     ray_file_test.cpp
@@ -19,7 +19,7 @@ add_executable(glint_tests
     tracer_oracle_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
-# The leaf-kernel test reaches the private SIMD kernels directly.
+# The SIMD-kernel test reaches the private SIMD kernels directly.
 target_include_directories(glint_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -1,16 +1,17 @@
 // The task-parallel divide-and-conquer tracer.
 //
 // Design (docs/tracer.md has the measured trade-offs):
-//  - Rays move as 48-byte records. A node partitions its span in place for the near child,
-//    recurses, then partitions the same span for the far child (each child re-filters the
-//    parent's rays, as in Mora's DACRT), so a serial subtree allocates nothing.
+//  - Rays move as a structure-of-arrays stream of 48-byte records (simd/ray_stream.h). A
+//    node partitions its stream in place for the near child with the SIMD filter, recurses,
+//    then partitions the same stream for the far child (each child re-filters the parent's
+//    rays, as in Mora's DACRT), so a serial subtree allocates nothing.
 //  - The two children of a split share rays, and a ray's closest hit must be shared by
 //    both. Each ray therefore owns one 64-bit atomic key, (t as ordered bits) << 32 | prim,
 //    which any task lowers with an atomic min. The lexicographic order of that key is the
 //    tie rule (smaller t, then smaller id), so the final key is the minimum over all tested
 //    pairs whatever the schedule: no merge step, no locks.
 //  - A split that runs its children in parallel gives the far child its own filtered copy of
-//    the rays (the near child permutes the parent's span meanwhile). A record's tfar is a
+//    the rays (the near child permutes the parent's stream meanwhile). A record's tfar is a
 //    task-local bound for culling, refreshed from the shared key at every leaf.
 //  - u and v are not stored during the trace: at the end each ray's winning triangle is
 //    intersected once more with the same kernel, which reproduces t, u and v bit for bit.
@@ -29,23 +30,12 @@
 #include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
 #include "dacrt_split.h"
-#include "simd/leaf_block.h"
+#include "simd/kernels.h"
 #include "task_sync.h"
 
 namespace glint {
 
 namespace {
-
-/// A ray as the recursion moves it: 48 bytes, three 16-byte rows.
-struct RayRecord {
-    Vec3 origin;
-    float tnear;
-    Vec3 direction;
-    float tfar;  // a bound on the closest hit so far (task-local; the key is authoritative)
-    Vec3 inv_direction;
-    std::uint32_t id;
-};
-static_assert(sizeof(RayRecord) == 48, "RayRecord: 3 x 16 bytes");
 
 // Floats as unsigned integers in the same order (t is never NaN here; -0 was made +0).
 std::uint32_t ordered_bits(float t) {
@@ -59,26 +49,50 @@ std::uint64_t hit_key(float t, std::uint32_t prim) {
     return (std::uint64_t{ordered_bits(t)} << 32) | prim;
 }
 
-/// A pool of ray buffers for the far children of parallel splits. A mutex, not per-thread
-/// storage: a thread waiting in fork_join may run any other task meanwhile.
+/// A pool of ray streams for the far children of parallel splits. A mutex, not per-thread
+/// storage: a thread waiting in fork_join may run any other task meanwhile. Best fit, so
+/// that after the first frame every split finds a stream large enough and nothing is
+/// allocated (a fresh multi-megabyte buffer costs page faults).
 class RayBufferPool {
 public:
-    std::vector<RayRecord> acquire() {
+    /// A storage that holds n rays if the pool has one, else the largest (to grow).
+    simd::RayStreamStorage acquire(std::size_t n) {
         std::lock_guard lock(mutex_);
         if (free_.empty()) return {};
-        std::vector<RayRecord> buffer = std::move(free_.back());
-        free_.pop_back();
+        auto chosen = free_.end();
+        for (auto it = free_.begin(); it != free_.end(); ++it) {
+            const bool fits = it->capacity() >= n;
+            if (chosen == free_.end() ||
+                (fits && (chosen->capacity() < n || it->capacity() < chosen->capacity())) ||
+                (!fits && chosen->capacity() < n && it->capacity() > chosen->capacity())) {
+                chosen = it;
+            }
+        }
+        simd::RayStreamStorage buffer = std::move(*chosen);
+        free_.erase(chosen);
         return buffer;
     }
-    void release(std::vector<RayRecord>&& buffer) {
-        buffer.clear();  // keeps the capacity
+    void release(simd::RayStreamStorage&& buffer) {
         std::lock_guard lock(mutex_);
         free_.push_back(std::move(buffer));
     }
 
 private:
     std::mutex mutex_;
-    std::vector<std::vector<RayRecord>> free_;
+    std::vector<simd::RayStreamStorage> free_;
+};
+
+/// A leaf's closest hits so far, handed to the leaf kernel.
+struct LeafScratch {
+    std::vector<float> t, prim;
+
+    simd::LeafBest best_for(std::size_t rays) {
+        if (t.size() < rays + simd::kMaxLanes) {
+            t.resize(rays + simd::kMaxLanes);
+            prim.resize(rays + simd::kMaxLanes);
+        }
+        return {t.data(), prim.data()};
+    }
 };
 
 }  // namespace
@@ -86,10 +100,13 @@ private:
 struct DacrtWorkspace::Buffers {
     std::unique_ptr<std::atomic<std::uint64_t>[]> keys;  // atomics cannot live in a vector that grows
     std::size_t key_capacity = 0;
-    std::vector<RayRecord> records;
+    simd::RayStreamStorage records;
     std::vector<Triangle> triangles;
     RayBufferPool far_buffers;
-    tbb::enumerable_thread_specific<simd::LeafBlock> leaf_blocks;  // per-thread leaf scratch
+    // Per-thread scratch: a filter or a leaf never waits on other tasks, so no task can
+    // interleave with another on one thread while it uses them.
+    tbb::enumerable_thread_specific<LeafScratch> leaf_scratch;
+    tbb::enumerable_thread_specific<simd::RayStreamStorage> filter_scratch;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
         if (n > key_capacity) {
@@ -108,25 +125,26 @@ namespace {
 class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
-                  std::span<std::atomic<std::uint64_t>> keys, std::vector<Triangle>& triangles,
-                  RayBufferPool& far_buffers,
-                  tbb::enumerable_thread_specific<simd::LeafBlock>& leaf_blocks)
+                  std::span<std::atomic<std::uint64_t>> keys, DacrtWorkspace::Buffers& buffers)
         : scene_(scene),
           options_(options),
-          kernel_(simd::leaf_kernel(resolve_isa(options.isa))),
+          kernels_(simd::kernels(resolve_isa(options.isa))),
           keys_(keys),
-          triangles_(triangles),
-          splitter_(triangles, options),
-          far_buffers_(far_buffers),
-          leaf_blocks_(leaf_blocks) {}
+          triangles_(buffers.triangles),
+          splitter_(buffers.triangles, options),
+          far_buffers_(buffers.far_buffers),
+          leaf_scratch_(buffers.leaf_scratch),
+          filter_scratch_(buffers.filter_scratch) {}
 
+    /// `positive[axis]`: how many of the rays point along +axis.
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
-                 std::span<RayRecord> rays, std::size_t depth) {
+                 simd::RayStream rays, const std::array<std::size_t, 3>& positive,
+                 std::size_t depth) {
         DacrtStats& stats = stats_.local();
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
-        if (rays.empty() || tri_count == 0) return;
-        if (rays.size() <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles) {
+        if (rays.size == 0 || tri_count == 0) return;
+        if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles) {
             leaf(tri_begin, tri_end, rays, stats);
             return;
         }
@@ -136,37 +154,43 @@ public:
         const std::size_t tri_mid = split.mid;
 
         // Near child first, by the majority of the rays' directions along the split axis.
-        std::size_t positive = 0;
-        for (const RayRecord& r : rays) positive += r.direction[axis] >= 0 ? 1 : 0;
-        const bool left_first = 2 * positive >= rays.size();
+        const bool left_first = 2 * positive[axis] >= rays.size;
         const std::size_t near_begin = left_first ? tri_begin : tri_mid;
         const std::size_t near_end = left_first ? tri_mid : tri_end;
         const std::size_t far_begin = left_first ? tri_mid : tri_begin;
         const std::size_t far_end = left_first ? tri_end : tri_mid;
         const NodeBounds& near_bounds = left_first ? split.left : split.right;
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
-        const Aabb& near_box = near_bounds.box;
-        const Aabb& far_box = far_bounds.box;
 
         const bool spawn = depth < options_.parallel_max_depth &&
-                           rays.size() >= options_.parallel_min_rays &&
-                           rays.size() * tri_count >= options_.parallel_min_work;
-        stats.box_tests += 2 * rays.size();  // near and far filter each scan the node's rays
+                           rays.size >= options_.parallel_min_rays &&
+                           rays.size * tri_count >= options_.parallel_min_work;
+        stats.box_tests += 2 * rays.size;  // near and far filter each scan the node's rays
         if (!spawn) {
-            recurse(near_begin, near_end, near_bounds, rays.first(filter(rays, near_box)), depth + 1);
-            recurse(far_begin, far_end, far_bounds, rays.first(filter(rays, far_box)), depth + 1);
+            const simd::FilterResult near = partition(rays, near_bounds.box);
+            recurse(near_begin, near_end, near_bounds, rays.first(near.count), near.positive,
+                    depth + 1);
+            const simd::FilterResult far = partition(rays, far_bounds.box);
+            recurse(far_begin, far_end, far_bounds, rays.first(far.count), far.positive,
+                    depth + 1);
             return;
         }
         // Parallel: the far child traces its own copy while the near child permutes `rays`.
-        std::vector<RayRecord> far_rays = far_buffers_.acquire();
-        const float far_margin = box_margin(far_box);
-        std::copy_if(rays.begin(), rays.end(), std::back_inserter(far_rays),
-                     [&](const RayRecord& r) { return overlaps(r, far_box, far_margin); });
-        const std::size_t near_count = filter(rays, near_box);
+        simd::RayStreamStorage far_storage = far_buffers_.acquire(rays.size);
+        const simd::RayStream far_rays = far_storage.view(rays.size);
+        const simd::FilterResult far =
+            kernels_.copy(rays, far_bounds.box, box_margin(far_bounds.box), far_rays);
+        const simd::FilterResult near = partition(rays, near_bounds.box);
         fork_join(
-            [&] { recurse(near_begin, near_end, near_bounds, rays.first(near_count), depth + 1); },
-            [&] { recurse(far_begin, far_end, far_bounds, std::span(far_rays), depth + 1); });
-        far_buffers_.release(std::move(far_rays));
+            [&] {
+                recurse(near_begin, near_end, near_bounds, rays.first(near.count),
+                        near.positive, depth + 1);
+            },
+            [&] {
+                recurse(far_begin, far_end, far_bounds, far_rays.first(far.count),
+                        far.positive, depth + 1);
+            });
+        far_buffers_.release(std::move(far_storage));
     }
 
     DacrtStats stats() const {
@@ -185,53 +209,45 @@ private:
         return std::span(triangles_).subspan(begin, end - begin);
     }
 
-    static bool overlaps(const RayRecord& r, const Aabb& box, float box_margin_value) {
-        return ray_overlaps_box(r.origin, r.inv_direction, r.tnear, r.tfar, box,
-                                box_margin_value + ray_margin(r.origin));
+    // Moves the rays that may hit inside `box` to the front of `rays`.
+    simd::FilterResult partition(simd::RayStream rays, const Aabb& box) {
+        const simd::RayStream scratch = filter_scratch_.local().view(rays.size);
+        return kernels_.partition(rays, box, box_margin(box), scratch);
     }
 
-    // Moves the rays that may hit inside `box` to the front; returns how many.
-    static std::size_t filter(std::span<RayRecord> rays, const Aabb& box) {
-        const float margin = box_margin(box);
-        const auto middle = std::partition(rays.begin(), rays.end(), [&](const RayRecord& r) {
-            return overlaps(r, box, margin);
-        });
-        return static_cast<std::size_t>(middle - rays.begin());
-    }
-
-    void leaf(std::size_t tri_begin, std::size_t tri_end, std::span<RayRecord> rays,
+    void leaf(std::size_t tri_begin, std::size_t tri_end, simd::RayStream rays,
               DacrtStats& stats) {
         ++stats.leaves;
-        stats.pair_tests += rays.size() * (tri_end - tri_begin);
-        // The leaf's triangles as SoA, gathered once for all its rays (per-task scratch).
-        simd::LeafBlock& block = leaf_blocks_.local();
-        block.gather(scene_, range(tri_begin, tri_end));
-        for (RayRecord& r : rays) {
-            std::atomic<std::uint64_t>& key = keys_[r.id];
+        stats.pair_tests += rays.size * (tri_end - tri_begin);
+        simd::LeafBest best = leaf_scratch_.local().best_for(rays.size);
+        for (std::size_t i = 0; i < rays.size; ++i) {
+            const std::uint64_t key = keys_[rays.ray_id(i)].load(std::memory_order_relaxed);
+            best.t[i] = from_ordered_bits(std::uint32_t(key >> 32));
+            best.prim[i] = std::bit_cast<float>(static_cast<std::uint32_t>(key));
+        }
+        kernels_.leaf(rays, range(tri_begin, tri_end), scene_.full.data(), best);
+        float* const tfar = rays.fields[simd::tfar];
+        for (std::size_t i = 0; i < rays.size; ++i) {
+            std::atomic<std::uint64_t>& key = keys_[rays.ray_id(i)];
+            const std::uint64_t mine = hit_key(best.t[i], std::bit_cast<std::uint32_t>(best.prim[i]));
+            // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
             std::uint64_t current = key.load(std::memory_order_relaxed);
-            Hit best{static_cast<std::uint32_t>(current), from_ordered_bits(std::uint32_t(current >> 32))};
-            const Hit before = best;
-            kernel_(block, r.origin, r.direction, r.tnear, best);
-            if (best.prim != before.prim || best.t != before.t) {
-                // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
-                const std::uint64_t mine = hit_key(best.t, best.prim);
-                while (mine < current &&
-                       !key.compare_exchange_weak(current, mine, std::memory_order_relaxed)) {
-                }
-                current = std::min(current, mine);
+            while (mine < current &&
+                   !key.compare_exchange_weak(current, mine, std::memory_order_relaxed)) {
             }
-            r.tfar = from_ordered_bits(std::uint32_t(current >> 32));
+            tfar[i] = from_ordered_bits(std::uint32_t(std::min(current, mine) >> 32));
         }
     }
 
     const FlatScene& scene_;
     const DacrtOptions& options_;
-    const simd::LeafKernel kernel_;
+    const simd::Kernels kernels_;
     std::span<std::atomic<std::uint64_t>> keys_;
     std::vector<Triangle>& triangles_;
     TriangleSplitter splitter_;
     RayBufferPool& far_buffers_;
-    tbb::enumerable_thread_specific<simd::LeafBlock>& leaf_blocks_;
+    tbb::enumerable_thread_specific<LeafScratch>& leaf_scratch_;
+    tbb::enumerable_thread_specific<simd::RayStreamStorage>& filter_scratch_;
     tbb::enumerable_thread_specific<DacrtStats> stats_;
 };
 
@@ -253,30 +269,24 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     }
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
-    // One key and one record per ray, written in parallel. Keys start at (tfar, miss). An
-    // untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it
-    // never reaches a leaf.
+    // One key and one record per ray, written in parallel. Keys start at (tfar, miss).
     const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
-    std::vector<RayRecord>& records = buffers.records;
-    records.resize(rays.size());
+    const simd::RayStream records = buffers.records.view(rays.size());
     parallel_for_index(rays.size(), [&](std::size_t i) {
         const Ray& r = rays[i];
-        const bool traceable = ray_is_traceable(r);
-        keys[i].store(hit_key(traceable ? r.tfar + 0.0f : kInfinity, kMissPrim),
+        keys[i].store(hit_key(ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity, kMissPrim),
                       std::memory_order_relaxed);
-        const RaySlab slab = make_ray_slab(r);
-        records[i] = {r.origin,
-                      traceable ? r.tnear : kInfinity,
-                      r.direction,
-                      traceable ? r.tfar : -kInfinity,
-                      slab.inv_direction,
-                      static_cast<std::uint32_t>(i)};
+        simd::store_ray(records, i, r, static_cast<std::uint32_t>(i));
     });
+    std::array<std::size_t, 3> positive = {};
+    for (int axis = 0; axis < 3; ++axis) {
+        const float* d = records.fields[simd::dx + axis];
+        for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
+    }
     buffers.triangles.assign(scene.triangles.begin(), scene.triangles.end());
-    std::vector<Triangle>& triangles = buffers.triangles;
 
-    ParallelDacrt tracer(scene, options, keys, triangles, buffers.far_buffers, buffers.leaf_blocks);
-    tracer.recurse(0, triangles.size(), bounds_of(triangles), records, 0);
+    ParallelDacrt tracer(scene, options, keys, buffers);
+    tracer.recurse(0, buffers.triangles.size(), bounds_of(buffers.triangles), records, positive, 0);
 
     // Reproduce t, u, v of each winner with the same kernel.
     parallel_for_index(rays.size(), [&](std::size_t i) {

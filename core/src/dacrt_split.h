@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include <immintrin.h>
+
 #include "glint/dacrt.h"
 #include "glint/ray.h"
 #include "glint/triangle.h"
@@ -122,12 +124,49 @@ private:
         const LargeTest is_large = large_test(bounds);
         std::size_t large = 0;
         const std::span<Triangle> tris = range(tri_begin, tri_end);
-        for (const Triangle& t : tris) {
-            Bin& bin = bins[bin_of(t)];
-            ++bin.count;
-            bin.bounds.box.extend(t.bounds);
-            bin.bounds.centroids.extend(t.bounds.lo + t.bounds.hi);
-            large += is_large(t) ? 1 : 0;
+        {
+            // The boxes in SSE registers (x86-64's baseline), with minps/maxps: the same
+            // a < b ? a : b as Aabb::extend. Two sets of bins, for even and odd triangles,
+            // halve the chains of read-modify-writes on a bin that neighbouring triangles
+            // (which tend to share one) would otherwise form.
+            struct SseBin {
+                __m128 box_lo, box_hi, centroid_lo, centroid_hi;
+            };
+            const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
+            SseBin sse[2][kBins];
+            std::size_t counts[2][kBins] = {};
+            for (auto& set : sse) {
+                for (SseBin& b : set) b = {inf, minus_inf, inf, minus_inf};
+            }
+            for (std::size_t i = 0; i < tris.size(); ++i) {
+                const Triangle& t = tris[i];
+                // Lanes x, y, z of the box; lane 3 (hi.x, the id) is ignored.
+                const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
+                const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
+                const __m128 centroid2 = _mm_add_ps(box_lo, box_hi);
+                const int b = bin_of(t);
+                SseBin& bin = sse[i & 1][b];
+                ++counts[i & 1][b];
+                bin.box_lo = _mm_min_ps(bin.box_lo, box_lo);
+                bin.box_hi = _mm_max_ps(bin.box_hi, box_hi);
+                bin.centroid_lo = _mm_min_ps(bin.centroid_lo, centroid2);
+                bin.centroid_hi = _mm_max_ps(bin.centroid_hi, centroid2);
+                large += is_large(t) ? 1 : 0;
+            }
+            const auto to_vec3 = [](__m128 v) {
+                alignas(16) float f[4];
+                _mm_store_ps(f, v);
+                return Vec3{f[0], f[1], f[2]};
+            };
+            for (int b = 0; b < kBins; ++b) {
+                bins[b].count = counts[0][b] + counts[1][b];
+                const SseBin& even = sse[0][b];
+                const SseBin& odd = sse[1][b];
+                bins[b].bounds.box = {to_vec3(_mm_min_ps(even.box_lo, odd.box_lo)),
+                                      to_vec3(_mm_max_ps(even.box_hi, odd.box_hi))};
+                bins[b].bounds.centroids = {to_vec3(_mm_min_ps(even.centroid_lo, odd.centroid_lo)),
+                                            to_vec3(_mm_max_ps(even.centroid_hi, odd.centroid_hi))};
+            }
         }
         if (isolate) {
             if (auto split = split_large(tri_begin, tri_end, bounds, large)) return *split;

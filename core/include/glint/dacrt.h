@@ -93,8 +93,9 @@ public:
     DacrtWorkspace(const DacrtWorkspace&) = delete;
     DacrtWorkspace& operator=(const DacrtWorkspace&) = delete;
 
+    struct Buffers;  // opaque: defined with the tracer, which alone uses them
+
 private:
-    struct Buffers;  // defined with the tracer, which alone uses them
     friend DacrtStats trace_dacrt(const FlatScene&, std::span<const Ray>, std::span<Hit>,
                                   const DacrtOptions&, DacrtWorkspace&);
     std::unique_ptr<Buffers> buffers_;

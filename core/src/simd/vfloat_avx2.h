@@ -3,6 +3,8 @@
 
 #include <immintrin.h>
 
+#include <cstdint>
+
 namespace glint::simd {
 
 struct VFloat8 {
@@ -32,6 +34,45 @@ inline VFloat8::Mask operator>(VFloat8 a, VFloat8 b) { return {_mm256_cmp_ps(a.v
 inline VFloat8::Mask operator>=(VFloat8 a, VFloat8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
 inline VFloat8::Mask operator<=(VFloat8 a, VFloat8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
 inline VFloat8::Mask operator<(VFloat8 a, VFloat8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
+
+// _OQ: ordered, quiet, as above (NaN == NaN is false).
+inline VFloat8::Mask operator==(VFloat8 a, VFloat8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)}; }
+inline VFloat8::Mask mask_or(VFloat8::Mask a, VFloat8::Mask b) { return {_mm256_or_ps(a.m, b.m)}; }
+/// a where m is set, else b.
+inline VFloat8 select(VFloat8::Mask m, VFloat8 a, VFloat8 b) { return {_mm256_blendv_ps(b.v, a.v, m.m)}; }
+/// Lanes holding the bits of uint32 ids: a < b as unsigned integers (signed compare after
+/// flipping the top bit).
+inline VFloat8::Mask id_less(VFloat8 a, VFloat8 b) {
+    const __m256i top = _mm256_set1_epi32(INT32_MIN);
+    const __m256i ua = _mm256_xor_si256(_mm256_castps_si256(a.v), top);
+    const __m256i ub = _mm256_xor_si256(_mm256_castps_si256(b.v), top);
+    return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(ub, ua))};
+}
+
+// a < b ? a : b and a > b ? a : b per lane (minps and maxps pick b when either is NaN).
+inline VFloat8 min(VFloat8 a, VFloat8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+inline VFloat8 max(VFloat8 a, VFloat8 b) { return {_mm256_max_ps(a.v, b.v)}; }
+inline VFloat8 abs(VFloat8 a) { return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)}; }
+
+// For each 8-bit lane mask, the lane permutation that packs those lanes to the front.
+struct CompressTable8 {
+    alignas(32) std::int32_t lanes[256][8] = {};
+    constexpr CompressTable8() {
+        for (int m = 0; m < 256; ++m) {
+            int out = 0;
+            for (int lane = 0; lane < 8; ++lane) {
+                if (m & (1 << lane)) lanes[m][out++] = lane;
+            }
+        }
+    }
+};
+inline constexpr CompressTable8 kCompressTable8{};
+
+/// The lanes set in `lanes`, packed to the front (the other lanes: unspecified).
+inline VFloat8 compress(unsigned lanes, VFloat8 a) {
+    const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompressTable8.lanes[lanes]));
+    return {_mm256_permutevar8x32_ps(a.v, order)};
+}
 
 inline VFloat8::Mask mask_and(VFloat8::Mask a, VFloat8::Mask b) { return {_mm256_and_ps(a.m, b.m)}; }
 

@@ -37,6 +37,31 @@ inline VFloat16::Mask operator>=(VFloat16 a, VFloat16 b) { return {_mm512_cmp_ps
 inline VFloat16::Mask operator<=(VFloat16 a, VFloat16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)}; }
 inline VFloat16::Mask operator<(VFloat16 a, VFloat16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)}; }
 
+inline VFloat16::Mask operator==(VFloat16 a, VFloat16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ)}; }
+inline VFloat16::Mask mask_or(VFloat16::Mask a, VFloat16::Mask b) {
+    return {static_cast<__mmask16>(a.m | b.m)};
+}
+/// a where m is set, else b.
+inline VFloat16 select(VFloat16::Mask m, VFloat16 a, VFloat16 b) {
+    return {_mm512_mask_blend_ps(m.m, b.v, a.v)};
+}
+/// Lanes holding the bits of uint32 ids: a < b as unsigned integers.
+inline VFloat16::Mask id_less(VFloat16 a, VFloat16 b) {
+    return {_mm512_cmplt_epu32_mask(_mm512_castps_si512(a.v), _mm512_castps_si512(b.v))};
+}
+
+// a < b ? a : b and a > b ? a : b per lane (vminps and vmaxps pick b when either is NaN).
+inline VFloat16 min(VFloat16 a, VFloat16 b) { return {_mm512_min_ps(a.v, b.v)}; }
+inline VFloat16 max(VFloat16 a, VFloat16 b) { return {_mm512_max_ps(a.v, b.v)}; }
+inline VFloat16 abs(VFloat16 a) {
+    return {_mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(INT32_MAX)))};
+}
+/// The lanes set in `lanes`, packed to the front (the other lanes: zero). The register form:
+/// vcompressps to memory is microcoded and slow on AMD's Zen 4.
+inline VFloat16 compress(unsigned lanes, VFloat16 a) {
+    return {_mm512_maskz_compress_ps(static_cast<__mmask16>(lanes), a.v)};
+}
+
 inline VFloat16::Mask mask_and(VFloat16::Mask a, VFloat16::Mask b) {
     return {static_cast<__mmask16>(a.m & b.m)};
 }

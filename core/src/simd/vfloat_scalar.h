@@ -33,6 +33,25 @@ inline VFloat1::Mask operator>=(VFloat1 a, VFloat1 b) { return a.v >= b.v; }
 inline VFloat1::Mask operator<=(VFloat1 a, VFloat1 b) { return a.v <= b.v; }
 inline VFloat1::Mask operator<(VFloat1 a, VFloat1 b) { return a.v < b.v; }
 
+inline VFloat1::Mask operator==(VFloat1 a, VFloat1 b) { return a.v == b.v; }
+inline bool mask_or(bool a, bool b) { return a || b; }
+/// a where m is set, else b.
+inline VFloat1 select(bool m, VFloat1 a, VFloat1 b) { return m ? a : b; }
+/// Lanes holding the bits of uint32 ids: a < b as unsigned integers.
+inline bool id_less(VFloat1 a, VFloat1 b) {
+    return std::bit_cast<std::uint32_t>(a.v) < std::bit_cast<std::uint32_t>(b.v);
+}
+
+// min and max with the operand order of the scalar ternaries they replace (x86's minps and
+// maxps rules): a < b ? a : b and a > b ? a : b, so NaN lanes pick b.
+inline VFloat1 min(VFloat1 a, VFloat1 b) { return {a.v < b.v ? a.v : b.v}; }
+inline VFloat1 max(VFloat1 a, VFloat1 b) { return {a.v > b.v ? a.v : b.v}; }
+inline VFloat1 abs(VFloat1 a) {
+    return {std::bit_cast<float>(std::bit_cast<std::uint32_t>(a.v) & 0x7FFFFFFFu)};
+}
+/// The lanes set in `lanes`, packed to the front (one lane: nothing to pack).
+inline VFloat1 compress(unsigned, VFloat1 a) { return a; }
+
 inline bool mask_and(bool a, bool b) { return a && b; }
 
 }  // namespace glint::simd

@@ -1,0 +1,27 @@
+// The kernels for avx512. Everything defined between the pragmas is compiled for avx512f
+// only; shared headers come first, so their inline functions stay baseline x86-64 (the
+// linker may keep any copy of an inline function: none of them may need avx512f).
+#include <cstring>
+
+#include "glint/ray_box.h"
+#include "kernels.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+// GCC 12's avx512fintrin.h trips its own -Wmaybe-uninitialized in _mm512_min_ps and
+// _mm512_max_ps (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "vfloat_avx512.h"
+#include "filter_kernel.h"
+#include "leaf_kernel.h"
+
+namespace glint::simd {
+
+Kernels kernels_avx512() {
+    return {filter_rays_with<VFloat16, true>, filter_rays_with<VFloat16, false>, intersect_leaf_with<VFloat16>};
+}
+
+}  // namespace glint::simd
+#pragma GCC diagnostic pop
+#pragma GCC pop_options

@@ -1,0 +1,78 @@
+#pragma once
+// A node's rays as structure of arrays, the form the recursion moves them in (after Afra
+// 2012): one array per field, so that the SIMD filter reads W rays' origins with one load
+// each and compacts the survivors with one compress-and-store per field. A node's stream is
+// a prefix of its parent's, so filtering moves rays in place and a level reads its rays
+// linearly.
+
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "glint/ray.h"
+#include "glint/ray_box.h"
+#include "glint/vec.h"
+#include "lanes.h"
+
+namespace glint::simd {
+
+/// The fields of a ray record: 48 bytes a ray. The id is stored as the bits of a float (the
+/// kernels only move it), so that every field is moved by the same code.
+enum RayField { ox, oy, oz, dx, dy, dz, ix, iy, iz, tnear, tfar, id, kRayFields };
+
+/// A view of `size` rays; the arrays belong to a RayStreamStorage.
+struct RayStream {
+    float* fields[kRayFields] = {};
+    std::size_t size = 0;
+
+    RayStream first(std::size_t n) const {
+        RayStream prefix = *this;
+        prefix.size = n;
+        return prefix;
+    }
+    Vec3 origin(std::size_t i) const { return {fields[ox][i], fields[oy][i], fields[oz][i]}; }
+    Vec3 direction(std::size_t i) const { return {fields[dx][i], fields[dy][i], fields[dz][i]}; }
+    std::uint32_t ray_id(std::size_t i) const { return std::bit_cast<std::uint32_t>(fields[id][i]); }
+};
+
+/// Writes `r` as record i of `s`, under the id given: what the filters and leaves read. An
+/// untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it never
+/// reaches a leaf.
+inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint32_t ray_id) {
+    const bool traceable = ray_is_traceable(r);
+    const Vec3 inv = make_ray_slab(r).inv_direction;
+    const float values[kRayFields] = {r.origin.x,    r.origin.y,    r.origin.z,
+                                      r.direction.x, r.direction.y, r.direction.z,
+                                      inv.x,         inv.y,         inv.z,
+                                      traceable ? r.tnear : kInfinity,
+                                      traceable ? r.tfar : -kInfinity,
+                                      std::bit_cast<float>(ray_id)};
+    for (int f = 0; f < kRayFields; ++f) s.fields[f][i] = values[f];
+}
+
+/// Owns the arrays of a stream. Each array has kMaxLanes floats of slack past the capacity,
+/// so a kernel may load a whole vector at a stream's last ray, and write one past the end of
+/// a stream that is its output.
+class RayStreamStorage {
+public:
+    /// A stream of n rays (contents kept when n fits the capacity, lost otherwise).
+    RayStream view(std::size_t n) {
+        if (n > capacity_) {
+            capacity_ = n;
+            data_.assign(kRayFields * stride(), 0.0f);
+        }
+        RayStream s;
+        for (int f = 0; f < kRayFields; ++f) s.fields[f] = data_.data() + f * stride();
+        s.size = n;
+        return s;
+    }
+
+    std::size_t capacity() const { return capacity_; }
+
+private:
+    std::size_t stride() const { return capacity_ + kMaxLanes; }
+    std::vector<float> data_;
+    std::size_t capacity_ = 0;
+};
+
+}  // namespace glint::simd

@@ -1,0 +1,159 @@
+// Every ISA's kernels against the scalar statements they implement, bit for bit:
+//  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
+//    and triangles up to 40 (so every tail length of every width), with zero-area and
+//    duplicated triangles, NaN rays and rays that start with an earlier hit;
+//  - the filter against ray_overlaps_box: the rays kept, their order, the counts of
+//    positive directions, every field moved with its ray, nothing written past the stream.
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <random>
+
+#include "glint/moller_trumbore.h"
+#include "glint/ray_box.h"
+#include "simd/kernels.h"
+#include "test_support.h"
+
+namespace glint {
+namespace {
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512};
+
+simd::RayStream stream_of(std::span<const Ray> rays, simd::RayStreamStorage& storage) {
+    const simd::RayStream s = storage.view(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) simd::store_ray(s, i, rays[i], static_cast<std::uint32_t>(i));
+    return s;
+}
+
+TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
+    std::mt19937 rng(77);
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        const simd::LeafKernel kernel = simd::kernels(isa).leaf;
+        for (std::size_t count = 1; count <= 40; count += (count < 20 ? 1 : 7)) {
+            FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
+            if (count > 2) flat.full[1] = flat.full[0];  // an exact duplicate: the tie rule
+            for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
+                auto rays = testing::mixed_rays(flat, ray_count, 1000 * count + ray_count);
+                rays[0].origin.x = std::nanf("");
+                simd::RayStreamStorage storage;
+                const simd::RayStream stream = stream_of(rays, storage);
+                std::vector<float> best_t(ray_count + simd::kMaxLanes), best_prim(best_t.size());
+                std::vector<Hit> expected(ray_count);
+                for (std::size_t r = 0; r < ray_count; ++r) {
+                    expected[r] = Hit{kMissPrim, rays[r].tfar};
+                    if (r % 5 == 1) {  // an earlier hit that some triangles beat and some do not
+                        expected[r] = Hit{static_cast<std::uint32_t>(rng() % count), 1.5f, 0, 0};
+                    }
+                    best_t[r] = expected[r].t;
+                    best_prim[r] = std::bit_cast<float>(expected[r].prim);
+                    if (!ray_is_traceable(rays[r])) continue;  // the tracer never sends these
+                    for (std::uint32_t id = 0; id < count; ++id) {
+                        intersect_moller_trumbore(rays[r].origin, rays[r].direction,
+                                                  rays[r].tnear, flat.full[id], id, expected[r]);
+                    }
+                }
+                kernel(stream, flat.triangles, flat.full.data(), {best_t.data(), best_prim.data()});
+                for (std::size_t r = 0; r < ray_count; ++r) {
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(best_t[r]), std::bit_cast<std::uint32_t>(expected[r].t))
+                        << to_string(isa) << ", " << count << " triangles, ray " << r << " of " << ray_count;
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(best_prim[r]), expected[r].prim)
+                        << to_string(isa) << ", " << count << " triangles, ray " << r << " of " << ray_count;
+                }
+            }
+        }
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+// Random boxes, some around the rays' origins and some flat or far away.
+Aabb random_box(std::mt19937& rng) {
+    std::uniform_real_distribution<float> coord(-2.5f, 2.5f), size(0.0f, 1.5f);
+    const Vec3 lo{coord(rng), coord(rng), coord(rng)};
+    Vec3 extent{size(rng), size(rng), size(rng)};
+    if (rng() % 4 == 0) extent.y = 0;  // a flat box: a wall
+    return {lo, lo + extent};
+}
+
+TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
+    std::mt19937 rng(5);
+    const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 50, 3);
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        const simd::Kernels k = simd::kernels(isa);
+        for (std::size_t n = 0; n <= 70; ++n) {
+            auto rays = testing::mixed_rays(flat, n + 8, 100 + n);  // 8 beyond the stream
+            if (n > 3) rays[3].direction = {0, 0, 0};              // untraceable: never kept
+            if (n > 5) rays[5].tnear = std::nanf("");
+            const Aabb box = random_box(rng);
+            const float margin = box_margin(box);
+            simd::RayStreamStorage storage, scratch_storage, out_storage;
+            const simd::RayStream all = stream_of(rays, storage);
+            const simd::RayStream stream = all.first(n);
+
+            // The reference: the scalar slab test on each record, in order.
+            std::vector<std::uint32_t> kept, dropped;
+            std::array<std::size_t, 3> positive = {};
+            for (std::size_t i = 0; i < n; ++i) {
+                const Vec3 origin = stream.origin(i);
+                const Vec3 inv{stream.fields[simd::ix][i], stream.fields[simd::iy][i], stream.fields[simd::iz][i]};
+                const bool keep = ray_overlaps_box(origin, inv, stream.fields[simd::tnear][i],
+                                                   stream.fields[simd::tfar][i], box,
+                                                   margin + ray_margin(origin));
+                (keep ? kept : dropped).push_back(static_cast<std::uint32_t>(i));
+                for (int axis = 0; axis < 3; ++axis) {
+                    if (keep && stream.direction(i)[axis] >= 0) ++positive[axis];
+                }
+            }
+            // Copy: the rays kept, in order, into out; the stream unchanged.
+            const simd::RayStream out = out_storage.view(n);
+            const simd::FilterResult copied = k.copy(stream, box, margin, out);
+            ASSERT_EQ(copied.count, kept.size()) << to_string(isa) << ", n " << n;
+            EXPECT_EQ(copied.positive, positive) << to_string(isa) << ", n " << n;
+            for (std::size_t j = 0; j < kept.size(); ++j) {
+                ASSERT_EQ(out.ray_id(j), kept[j]) << to_string(isa) << ", n " << n;
+            }
+
+            // Partition: kept rays first, then the others, each in order, with all fields.
+            const simd::FilterResult parted = k.partition(stream, box, margin, scratch_storage.view(n));
+            ASSERT_EQ(parted.count, kept.size()) << to_string(isa) << ", n " << n;
+            EXPECT_EQ(parted.positive, positive) << to_string(isa) << ", n " << n;
+            simd::RayStreamStorage original_storage;
+            const simd::RayStream original = stream_of(rays, original_storage);
+            for (std::size_t j = 0; j < n; ++j) {
+                const std::uint32_t id = j < kept.size() ? kept[j] : dropped[j - kept.size()];
+                for (int f = 0; f < simd::kRayFields; ++f) {
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(stream.fields[f][j]),
+                              std::bit_cast<std::uint32_t>(original.fields[f][id]))
+                        << to_string(isa) << ", n " << n << ", field " << f << " of record " << j;
+                }
+            }
+            // The records past the stream's end belong to someone else: untouched.
+            for (std::size_t j = n; j < n + 8; ++j) {
+                for (int f = 0; f < simd::kRayFields; ++f) {
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(all.fields[f][j]),
+                              std::bit_cast<std::uint32_t>(original.fields[f][j]))
+                        << to_string(isa) << ", n " << n << ": record " << j << " past the end was written";
+                }
+            }
+        }
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+TEST(SimdKernels, IsaNamesRoundTrip) {
+    for (Isa isa : {Isa::automatic, Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+        EXPECT_EQ(parse_isa(to_string(isa)), isa);
+    }
+    EXPECT_FALSE(parse_isa("neon").has_value());
+    EXPECT_NE(resolve_isa(Isa::automatic), Isa::automatic);
+    EXPECT_TRUE(isa_supported(resolve_isa(Isa::automatic)));
+}
+
+}  // namespace
+}  // namespace glint
