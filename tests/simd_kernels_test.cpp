@@ -2,8 +2,9 @@
 //  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit;
-//  - the filter against ray_overlaps_box: the rays kept, their order, the counts of
-//    positive directions, every field moved with its ray, nothing written past the stream.
+//  - the filters (partition, and the split into both children at once) against
+//    ray_overlaps_box: the rays kept, their order, the counts of positive directions, every
+//    field moved with its ray, nothing written past the stream.
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,52 @@ Aabb random_box(std::mt19937& rng) {
     return {lo, lo + extent};
 }
 
+// The reference filter: the scalar slab test on each record, in order.
+struct Kept {
+    std::vector<std::uint32_t> ids, dropped;
+    std::array<std::size_t, 3> positive = {};
+};
+
+Kept kept_by_slab_test(const simd::RayStream& s, const Aabb& box) {
+    Kept kept;
+    for (std::size_t i = 0; i < s.size; ++i) {
+        const Vec3 origin = s.origin(i);
+        const Vec3 inv{s.fields[simd::ix][i], s.fields[simd::iy][i], s.fields[simd::iz][i]};
+        const bool keep = ray_overlaps_box(origin, inv, s.fields[simd::tnear][i],
+                                           s.fields[simd::tfar][i], box,
+                                           box_margin(box) + ray_margin(origin));
+        (keep ? kept.ids : kept.dropped).push_back(s.ray_id(i));
+        for (int axis = 0; axis < 3; ++axis) {
+            if (keep && s.direction(i)[axis] >= 0) ++kept.positive[axis];
+        }
+    }
+    return kept;
+}
+
+// `stream` holds the kept rays first, then the others, each in order, with all their
+// fields; the records of `all` past the stream's end are untouched.
+void expect_partitioned(const simd::RayStream& stream, const simd::RayStream& all,
+                        const simd::RayStream& original, const Kept& kept,
+                        const simd::FilterResult& result, const std::string& where) {
+    ASSERT_EQ(result.count, kept.ids.size()) << where;
+    EXPECT_EQ(result.positive, kept.positive) << where;
+    for (std::size_t j = 0; j < stream.size; ++j) {
+        const std::uint32_t id = j < kept.ids.size() ? kept.ids[j] : kept.dropped[j - kept.ids.size()];
+        for (int f = 0; f < simd::kRayFields; ++f) {
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(stream.fields[f][j]),
+                      std::bit_cast<std::uint32_t>(original.fields[f][id]))
+                << where << ", field " << f << " of record " << j;
+        }
+    }
+    for (std::size_t j = stream.size; j < all.size; ++j) {
+        for (int f = 0; f < simd::kRayFields; ++f) {
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(all.fields[f][j]),
+                      std::bit_cast<std::uint32_t>(original.fields[f][j]))
+                << where << ": record " << j << " past the end was written";
+        }
+    }
+}
+
 TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
     std::mt19937 rng(5);
     const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 50, 3);
@@ -90,56 +137,29 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             auto rays = testing::mixed_rays(flat, n + 8, 100 + n);  // 8 beyond the stream
             if (n > 3) rays[3].direction = {0, 0, 0};              // untraceable: never kept
             if (n > 5) rays[5].tnear = std::nanf("");
-            const Aabb box = random_box(rng);
-            const float margin = box_margin(box);
-            simd::RayStreamStorage storage, scratch_storage, out_storage;
-            const simd::RayStream all = stream_of(rays, storage);
-            const simd::RayStream stream = all.first(n);
-
-            // The reference: the scalar slab test on each record, in order.
-            std::vector<std::uint32_t> kept, dropped;
-            std::array<std::size_t, 3> positive = {};
-            for (std::size_t i = 0; i < n; ++i) {
-                const Vec3 origin = stream.origin(i);
-                const Vec3 inv{stream.fields[simd::ix][i], stream.fields[simd::iy][i], stream.fields[simd::iz][i]};
-                const bool keep = ray_overlaps_box(origin, inv, stream.fields[simd::tnear][i],
-                                                   stream.fields[simd::tfar][i], box,
-                                                   margin + ray_margin(origin));
-                (keep ? kept : dropped).push_back(static_cast<std::uint32_t>(i));
-                for (int axis = 0; axis < 3; ++axis) {
-                    if (keep && stream.direction(i)[axis] >= 0) ++positive[axis];
-                }
-            }
-            // Copy: the rays kept, in order, into out; the stream unchanged.
-            const simd::RayStream out = out_storage.view(n);
-            const simd::FilterResult copied = k.copy(stream, box, margin, out);
-            ASSERT_EQ(copied.count, kept.size()) << to_string(isa) << ", n " << n;
-            EXPECT_EQ(copied.positive, positive) << to_string(isa) << ", n " << n;
-            for (std::size_t j = 0; j < kept.size(); ++j) {
-                ASSERT_EQ(out.ray_id(j), kept[j]) << to_string(isa) << ", n " << n;
-            }
-
-            // Partition: kept rays first, then the others, each in order, with all fields.
-            const simd::FilterResult parted = k.partition(stream, box, margin, scratch_storage.view(n));
-            ASSERT_EQ(parted.count, kept.size()) << to_string(isa) << ", n " << n;
-            EXPECT_EQ(parted.positive, positive) << to_string(isa) << ", n " << n;
+            simd::RayStreamStorage storage, split_storage, scratch, far_out;
+            const Aabb box = random_box(rng), far_box = random_box(rng);
             simd::RayStreamStorage original_storage;
             const simd::RayStream original = stream_of(rays, original_storage);
-            for (std::size_t j = 0; j < n; ++j) {
-                const std::uint32_t id = j < kept.size() ? kept[j] : dropped[j - kept.size()];
-                for (int f = 0; f < simd::kRayFields; ++f) {
-                    ASSERT_EQ(std::bit_cast<std::uint32_t>(stream.fields[f][j]),
-                              std::bit_cast<std::uint32_t>(original.fields[f][id]))
-                        << to_string(isa) << ", n " << n << ", field " << f << " of record " << j;
-                }
-            }
-            // The records past the stream's end belong to someone else: untouched.
-            for (std::size_t j = n; j < n + 8; ++j) {
-                for (int f = 0; f < simd::kRayFields; ++f) {
-                    ASSERT_EQ(std::bit_cast<std::uint32_t>(all.fields[f][j]),
-                              std::bit_cast<std::uint32_t>(original.fields[f][j]))
-                        << to_string(isa) << ", n " << n << ": record " << j << " past the end was written";
-                }
+            const simd::RayStream stream_for_split = stream_of(rays, split_storage).first(n);
+            const simd::RayStream stream = stream_of(rays, storage).first(n);
+            const simd::RayStream all = stream_of(rays, storage);  // the same arrays, to n + 8
+            const std::string where = std::string(to_string(isa)) + ", n " + std::to_string(n);
+
+            const Kept near = kept_by_slab_test(original.first(n), box);
+            const Kept far = kept_by_slab_test(original.first(n), far_box);
+            const simd::FilterResult parted = k.partition(stream, box, box_margin(box), scratch.view(n));
+            expect_partitioned(stream, all, original, near, parted, where + ", partition");
+            const simd::SplitResult split =
+                k.split(stream_for_split, box, box_margin(box), far_box, box_margin(far_box),
+                        scratch.view(n), far_out.view(n));
+            expect_partitioned(stream_for_split, split_storage.view(n + 8), original,
+                               near, split.near, where + ", split near");
+            ASSERT_EQ(split.far.count, far.ids.size()) << where;
+            EXPECT_EQ(split.far.positive, far.positive) << where;
+            const simd::RayStream copied = far_out.view(n);
+            for (std::size_t j = 0; j < far.ids.size(); ++j) {
+                ASSERT_EQ(copied.ray_id(j), far.ids[j]) << where << ", split far";
             }
         }
     }

@@ -10,9 +10,11 @@
 //    which any task lowers with an atomic min. The lexicographic order of that key is the
 //    tie rule (smaller t, then smaller id), so the final key is the minimum over all tested
 //    pairs whatever the schedule: no merge step, no locks.
-//  - A split that runs its children in parallel gives the far child its own filtered copy of
-//    the rays (the near child permutes the parent's stream meanwhile). A record's tfar is a
-//    task-local bound for culling, refreshed from the shared key at every leaf.
+//  - A split that runs its children in parallel filters for both in one pass and gives the
+//    far child its own copy of its rays (the near child permutes the parent's stream
+//    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to
+//    threads. A record's tfar is a task-local bound for culling, refreshed from the shared
+//    key at every leaf.
 //  - u and v are not stored during the trace: at the end each ray's winning triangle is
 //    intersected once more with the same kernel, which reproduces t, u and v bit for bit.
 
@@ -23,8 +25,6 @@
 #include <mutex>
 #include <stdexcept>
 #include <vector>
-
-#include <tbb/enumerable_thread_specific.h>
 
 #include "glint/dacrt.h"
 #include "glint/moller_trumbore.h"
@@ -49,39 +49,6 @@ std::uint64_t hit_key(float t, std::uint32_t prim) {
     return (std::uint64_t{ordered_bits(t)} << 32) | prim;
 }
 
-/// A pool of ray streams for the far children of parallel splits. A mutex, not per-thread
-/// storage: a thread waiting in fork_join may run any other task meanwhile. Best fit, so
-/// that after the first frame every split finds a stream large enough and nothing is
-/// allocated (a fresh multi-megabyte buffer costs page faults).
-class RayBufferPool {
-public:
-    /// A storage that holds n rays if the pool has one, else the largest (to grow).
-    simd::RayStreamStorage acquire(std::size_t n) {
-        std::lock_guard lock(mutex_);
-        if (free_.empty()) return {};
-        auto chosen = free_.end();
-        for (auto it = free_.begin(); it != free_.end(); ++it) {
-            const bool fits = it->capacity() >= n;
-            if (chosen == free_.end() ||
-                (fits && (chosen->capacity() < n || it->capacity() < chosen->capacity())) ||
-                (!fits && chosen->capacity() < n && it->capacity() > chosen->capacity())) {
-                chosen = it;
-            }
-        }
-        simd::RayStreamStorage buffer = std::move(*chosen);
-        free_.erase(chosen);
-        return buffer;
-    }
-    void release(simd::RayStreamStorage&& buffer) {
-        std::lock_guard lock(mutex_);
-        free_.push_back(std::move(buffer));
-    }
-
-private:
-    std::mutex mutex_;
-    std::vector<simd::RayStreamStorage> free_;
-};
-
 /// A leaf's closest hits so far, handed to the leaf kernel.
 struct LeafScratch {
     std::vector<float> t, prim;
@@ -95,6 +62,74 @@ struct LeafScratch {
     }
 };
 
+/// What one task uses while it recurses serially: owned by the task, not by a thread (a
+/// thread waiting in a fork may run any other task meanwhile), and handed down to the near
+/// child of every split. The far child of a parallel split takes one from the pool.
+struct TaskScratch {
+    simd::RayStreamStorage rays;     // a far child's own copy of its rays
+    simd::RayStreamStorage dropped;  // the rays a filter drops, while it runs
+    LeafScratch leaf;
+    DacrtStats stats;                // this call's counters, summed at the end
+};
+
+/// Every task scratch of a workspace: the root's, and those the far children of parallel
+/// splits borrow. Best fit on the ray capacity, so that after the first frame every split
+/// finds one large enough and nothing is allocated (a fresh multi-megabyte buffer costs
+/// page faults). A mutex guards the free list; a split takes it twice.
+class TaskScratchPool {
+public:
+    TaskScratch& root() { return root_; }
+
+    /// Scratch whose ray storage holds n rays if one is free, else the largest free (to grow).
+    TaskScratch& acquire(std::size_t n) {
+        std::lock_guard lock(mutex_);
+        if (free_.empty()) {
+            all_.push_back(std::make_unique<TaskScratch>());
+            return *all_.back();
+        }
+        const auto capacity = [](const TaskScratch* t) { return t->rays.capacity(); };
+        auto chosen = free_.begin();
+        for (auto it = free_.begin(); it != free_.end(); ++it) {
+            const bool fits = capacity(*it) >= n, chosen_fits = capacity(*chosen) >= n;
+            if ((fits && (!chosen_fits || capacity(*it) < capacity(*chosen))) ||
+                (!fits && !chosen_fits && capacity(*it) > capacity(*chosen))) {
+                chosen = it;
+            }
+        }
+        TaskScratch& scratch = **chosen;
+        free_.erase(chosen);
+        return scratch;
+    }
+
+    void release(TaskScratch& scratch) {
+        std::lock_guard lock(mutex_);
+        free_.push_back(&scratch);
+    }
+
+    /// Between traces (no task running): zeroes every counter.
+    void reset_stats() {
+        root_.stats = {};
+        for (const auto& s : all_) s->stats = {};
+    }
+    /// Between traces: the counters summed over every task.
+    DacrtStats total_stats() const {
+        DacrtStats total = root_.stats;
+        for (const auto& s : all_) {
+            total.leaves += s->stats.leaves;
+            total.pair_tests += s->stats.pair_tests;
+            total.box_tests += s->stats.box_tests;
+            total.max_depth = std::max(total.max_depth, s->stats.max_depth);
+        }
+        return total;
+    }
+
+private:
+    std::mutex mutex_;
+    TaskScratch root_;
+    std::vector<std::unique_ptr<TaskScratch>> all_;
+    std::vector<TaskScratch*> free_;
+};
+
 }  // namespace
 
 struct DacrtWorkspace::Buffers {
@@ -102,11 +137,7 @@ struct DacrtWorkspace::Buffers {
     std::size_t key_capacity = 0;
     simd::RayStreamStorage records;
     std::vector<Triangle> triangles;
-    RayBufferPool far_buffers;
-    // Per-thread scratch: a filter or a leaf never waits on other tasks, so no task can
-    // interleave with another on one thread while it uses them.
-    tbb::enumerable_thread_specific<LeafScratch> leaf_scratch;
-    tbb::enumerable_thread_specific<simd::RayStreamStorage> filter_scratch;
+    TaskScratchPool scratch;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
         if (n > key_capacity) {
@@ -132,20 +163,19 @@ public:
           keys_(keys),
           triangles_(buffers.triangles),
           splitter_(buffers.triangles, options),
-          far_buffers_(buffers.far_buffers),
-          leaf_scratch_(buffers.leaf_scratch),
-          filter_scratch_(buffers.filter_scratch) {}
+          pool_(buffers.scratch) {}
 
-    /// `positive[axis]`: how many of the rays point along +axis.
+    /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
+    /// task until it returns.
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
                  simd::RayStream rays, const std::array<std::size_t, 3>& positive,
-                 std::size_t depth) {
-        DacrtStats& stats = stats_.local();
+                 std::size_t depth, TaskScratch& scratch) {
+        DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
         if (rays.size == 0 || tri_count == 0) return;
         if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles) {
-            leaf(tri_begin, tri_end, rays, stats);
+            leaf(tri_begin, tri_end, rays, scratch);
             return;
         }
 
@@ -161,47 +191,40 @@ public:
         const std::size_t far_end = left_first ? tri_end : tri_mid;
         const NodeBounds& near_bounds = left_first ? split.left : split.right;
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
+        const Aabb& near_box = near_bounds.box;
+        const Aabb& far_box = far_bounds.box;
 
         const bool spawn = depth < options_.parallel_max_depth &&
                            rays.size >= options_.parallel_min_rays &&
                            rays.size * tri_count >= options_.parallel_min_work;
-        stats.box_tests += 2 * rays.size;  // near and far filter each scan the node's rays
+        stats.box_tests += 2 * rays.size;  // the near and the far filter each test every ray
+        const simd::RayStream dropped = scratch.dropped.view(rays.size);
         if (!spawn) {
-            const simd::FilterResult near = partition(rays, near_bounds.box);
+            // The far child re-filters after the near child, whose hits then cull its rays.
+            const simd::FilterResult near = kernels_.partition(rays, near_box, box_margin(near_box), dropped);
             recurse(near_begin, near_end, near_bounds, rays.first(near.count), near.positive,
-                    depth + 1);
-            const simd::FilterResult far = partition(rays, far_bounds.box);
+                    depth + 1, scratch);
+            const simd::FilterResult far = kernels_.partition(rays, far_box, box_margin(far_box), dropped);
             recurse(far_begin, far_end, far_bounds, rays.first(far.count), far.positive,
-                    depth + 1);
+                    depth + 1, scratch);
             return;
         }
-        // Parallel: the far child traces its own copy while the near child permutes `rays`.
-        simd::RayStreamStorage far_storage = far_buffers_.acquire(rays.size);
-        const simd::RayStream far_rays = far_storage.view(rays.size);
-        const simd::FilterResult far =
-            kernels_.copy(rays, far_bounds.box, box_margin(far_bounds.box), far_rays);
-        const simd::FilterResult near = partition(rays, near_bounds.box);
+        // Parallel: one pass filters for both children; the far child traces its own copy
+        // while the near child permutes `rays`.
+        TaskScratch& far_scratch = pool_.acquire(rays.size);
+        const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
+        const simd::SplitResult filtered = kernels_.split(
+            rays, near_box, box_margin(near_box), far_box, box_margin(far_box), dropped, far_rays);
         fork_join(
             [&] {
-                recurse(near_begin, near_end, near_bounds, rays.first(near.count),
-                        near.positive, depth + 1);
+                recurse(near_begin, near_end, near_bounds, rays.first(filtered.near.count),
+                        filtered.near.positive, depth + 1, scratch);
             },
             [&] {
-                recurse(far_begin, far_end, far_bounds, far_rays.first(far.count),
-                        far.positive, depth + 1);
+                recurse(far_begin, far_end, far_bounds, far_rays.first(filtered.far.count),
+                        filtered.far.positive, depth + 1, far_scratch);
             });
-        far_buffers_.release(std::move(far_storage));
-    }
-
-    DacrtStats stats() const {
-        DacrtStats total;
-        for (const DacrtStats& s : stats_) {
-            total.leaves += s.leaves;
-            total.pair_tests += s.pair_tests;
-            total.box_tests += s.box_tests;
-            total.max_depth = std::max(total.max_depth, s.max_depth);
-        }
-        return total;
+        pool_.release(far_scratch);
     }
 
 private:
@@ -209,17 +232,11 @@ private:
         return std::span(triangles_).subspan(begin, end - begin);
     }
 
-    // Moves the rays that may hit inside `box` to the front of `rays`.
-    simd::FilterResult partition(simd::RayStream rays, const Aabb& box) {
-        const simd::RayStream scratch = filter_scratch_.local().view(rays.size);
-        return kernels_.partition(rays, box, box_margin(box), scratch);
-    }
-
     void leaf(std::size_t tri_begin, std::size_t tri_end, simd::RayStream rays,
-              DacrtStats& stats) {
-        ++stats.leaves;
-        stats.pair_tests += rays.size * (tri_end - tri_begin);
-        simd::LeafBest best = leaf_scratch_.local().best_for(rays.size);
+              TaskScratch& scratch) {
+        ++scratch.stats.leaves;
+        scratch.stats.pair_tests += rays.size * (tri_end - tri_begin);
+        const simd::LeafBest best = scratch.leaf.best_for(rays.size);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const std::uint64_t key = keys_[rays.ray_id(i)].load(std::memory_order_relaxed);
             best.t[i] = from_ordered_bits(std::uint32_t(key >> 32));
@@ -245,10 +262,7 @@ private:
     std::span<std::atomic<std::uint64_t>> keys_;
     std::vector<Triangle>& triangles_;
     TriangleSplitter splitter_;
-    RayBufferPool& far_buffers_;
-    tbb::enumerable_thread_specific<LeafScratch>& leaf_scratch_;
-    tbb::enumerable_thread_specific<simd::RayStreamStorage>& filter_scratch_;
-    tbb::enumerable_thread_specific<DacrtStats> stats_;
+    TaskScratchPool& pool_;
 };
 
 }  // namespace
@@ -285,8 +299,10 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     }
     buffers.triangles.assign(scene.triangles.begin(), scene.triangles.end());
 
+    buffers.scratch.reset_stats();
     ParallelDacrt tracer(scene, options, keys, buffers);
-    tracer.recurse(0, buffers.triangles.size(), bounds_of(buffers.triangles), records, positive, 0);
+    tracer.recurse(0, buffers.triangles.size(), bounds_of(buffers.triangles), records, positive,
+                   0, buffers.scratch.root());
 
     // Reproduce t, u, v of each winner with the same kernel.
     parallel_for_index(rays.size(), [&](std::size_t i) {
@@ -301,7 +317,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         }
         hits[i] = best.is_hit() ? best : Hit{};
     });
-    return tracer.stats();
+    return buffers.scratch.total_stats();
 }
 
 }  // namespace glint

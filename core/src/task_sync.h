@@ -1,63 +1,100 @@
 #pragma once
-// The fork-join primitives the tracer uses, over oneTBB.
+// The fork-join primitives the tracer uses: oneTBB, or plain threads under ThreadSanitizer.
 //
-// ThreadSanitizer cannot see the happens-before edges inside Debian's uninstrumented libtbb,
-// so every hand-over of data from a parent task to its children and back looks like a race.
-// Suppressing libtbb by name would also hide real races in our own lambdas (they run on
-// libtbb's stack). Instead, in TSan builds these wrappers state the edges TBB guarantees:
-// the parent releases before its children start, each child releases when it ends, and the
-// parent acquires after the join. Races between children that run concurrently are still
-// reported. Outside TSan they are plain TBB calls.
+// ThreadSanitizer cannot see the synchronisation inside Debian's uninstrumented libtbb, and
+// TBB reuses task memory and stack slots across tasks, so a TSan build over TBB reports
+// dozens of false races in TBB's inlined task code and in whatever of ours later lives at
+// those addresses. Suppressing TBB by name would also hide real races in our own lambdas,
+// which run on TBB's stack. So TSan builds (__SANITIZE_THREAD__) run the same fork-join
+// structure on std::threads, whose creation and join TSan sees: a fork runs its second
+// branch on a new thread while fewer than kTsanThreads forks are live, else inline. The
+// children of a fork really run concurrently, so races between them are reported; every
+// other build is plain TBB.
 
 #include <cstddef>
 
+#if defined(__SANITIZE_THREAD__)
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+#include <vector>
+#else
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
-
-#if defined(__SANITIZE_THREAD__)
-#include <sanitizer/tsan_interface.h>
-#define GLINT_TSAN_RELEASE(addr) __tsan_release(addr)
-#define GLINT_TSAN_ACQUIRE(addr) __tsan_acquire(addr)
-#else
-#define GLINT_TSAN_RELEASE(addr) ((void)(addr))
-#define GLINT_TSAN_ACQUIRE(addr) ((void)(addr))
 #endif
 
 namespace glint {
 
+#if defined(__SANITIZE_THREAD__)
+
+namespace detail {
+inline constexpr int kTsanThreads = 4;
+inline std::atomic<int> tsan_live_forks{0};
+}  // namespace detail
+
 /// Runs a and b, possibly in parallel, and returns when both are done.
 template <typename A, typename B>
 void fork_join(A&& a, B&& b) {
-    char fork = 0, join_a = 0, join_b = 0;
-    GLINT_TSAN_RELEASE(&fork);
-    tbb::parallel_invoke(
-        [&] {
-            GLINT_TSAN_ACQUIRE(&fork);
-            a();
-            GLINT_TSAN_RELEASE(&join_a);
-        },
-        [&] {
-            GLINT_TSAN_ACQUIRE(&fork);
-            b();
-            GLINT_TSAN_RELEASE(&join_b);
+    if (detail::tsan_live_forks.fetch_add(1) >= detail::kTsanThreads) {
+        detail::tsan_live_forks.fetch_sub(1);
+        a();
+        b();
+        return;
+    }
+    std::exception_ptr b_error;
+    {
+        std::jthread other([&] {
+            try {
+                b();
+            } catch (...) {
+                b_error = std::current_exception();
+            }
         });
-    GLINT_TSAN_ACQUIRE(&join_a);
-    GLINT_TSAN_ACQUIRE(&join_b);
+        a();  // if a throws, the jthread joins before the exception leaves
+    }
+    detail::tsan_live_forks.fetch_sub(1);
+    if (b_error) std::rethrow_exception(b_error);
 }
 
 /// Calls body(i) for every i in [0, n), possibly in parallel; each index must touch its own
 /// data only.
 template <typename Body>
 void parallel_for_index(std::size_t n, Body&& body, std::size_t grain = 1024) {
-    char fork = 0, join = 0;
-    GLINT_TSAN_RELEASE(&fork);
+    const std::size_t chunks = (n + grain - 1) / grain;
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+        for (std::size_t c; (c = next.fetch_add(1)) < chunks;) {
+            for (std::size_t i = c * grain, end = std::min(n, i + grain); i < end; ++i) body(i);
+        }
+    };
+    {
+        std::vector<std::jthread> helpers;
+        for (std::size_t t = 1; t < std::min<std::size_t>(chunks, detail::kTsanThreads); ++t) {
+            helpers.emplace_back(work);
+        }
+        work();
+    }
+}
+
+#else
+
+/// Runs a and b, possibly in parallel, and returns when both are done.
+template <typename A, typename B>
+void fork_join(A&& a, B&& b) {
+    tbb::parallel_invoke(a, b);
+}
+
+/// Calls body(i) for every i in [0, n), possibly in parallel; each index must touch its own
+/// data only.
+template <typename Body>
+void parallel_for_index(std::size_t n, Body&& body, std::size_t grain = 1024) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                          GLINT_TSAN_ACQUIRE(&fork);
                           for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
-                          GLINT_TSAN_RELEASE(&join);
                       });
-    GLINT_TSAN_ACQUIRE(&join);
 }
+
+#endif
 
 }  // namespace glint

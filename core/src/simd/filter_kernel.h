@@ -1,6 +1,6 @@
 #pragma once
 // The ray-box filter, written once against a vector type V (VFloat1/4/8/16): W rays of a
-// stream at a time against one box. Per lane it performs exactly the float operations of
+// stream at a time against a box. Per lane it performs exactly the float operations of
 // ray_overlaps_box (ray_box.h), in the same order, so that every ISA keeps the same rays.
 // The rays kept are packed with compress() and stored at a write cursor; a cursor never
 // passes the block being read, so the in-place partition only overwrites rays it has
@@ -16,65 +16,131 @@
 
 namespace glint::simd {
 
-template <typename V, bool kInPlace>
-FilterResult filter_rays_with(RayStream rays, const Aabb& box, float box_margin, RayStream out) {
-    constexpr std::size_t W = V::kWidth;
-    constexpr unsigned kAllLanes = W == 32 ? ~0u : (1u << W) - 1;
-    const V lo[3] = {V::broadcast(box.lo.x), V::broadcast(box.lo.y), V::broadcast(box.lo.z)};
-    const V hi[3] = {V::broadcast(box.hi.x), V::broadcast(box.hi.y), V::broadcast(box.hi.z)};
-    const V margin_of_box = V::broadcast(box_margin);
-    const V relative = V::broadcast(kBoxMarginRelative);
-    const V zero = V::broadcast(0.0f);
-    const std::size_t n = rays.size;
-    std::size_t kept = 0, dropped = 0;
-    FilterResult result;
+/// A box, broadcast.
+template <typename V>
+struct BoxLanes {
+    V lo[3], hi[3], margin;
+    BoxLanes(const Aabb& box, float box_margin)
+        : lo{V::broadcast(box.lo.x), V::broadcast(box.lo.y), V::broadcast(box.lo.z)},
+          hi{V::broadcast(box.hi.x), V::broadcast(box.hi.y), V::broadcast(box.hi.z)},
+          margin(V::broadcast(box_margin)) {}
+};
 
-    for (std::size_t r = 0; r < n; r += W) {
-        const unsigned valid = n - r >= W ? kAllLanes : (1u << (n - r)) - 1;
-        V f[kRayFields];
-        for (int k = 0; k < kRayFields; ++k) f[k] = V::load(rays.fields[k] + r);
+/// A block of W records, one vector per field.
+template <typename V>
+struct RayBlock {
+    V f[kRayFields];
 
-        // ray_overlaps_box with margin = box margin + ray_margin(origin).
+    void load(const RayStream& rays, std::size_t at) {
+        for (int k = 0; k < kRayFields; ++k) f[k] = V::load(rays.fields[k] + at);
+    }
+
+    /// ray_overlaps_box per lane, with margin = box margin + ray_margin(origin), as bits.
+    unsigned overlaps(const BoxLanes<V>& box) const {
         const V o[3] = {f[ox], f[oy], f[oz]};
         const V inv[3] = {f[ix], f[iy], f[iz]};
-        const V margin = margin_of_box + relative * max(max(abs(o[0]), abs(o[1])), abs(o[2]));
+        const V margin = box.margin + V::broadcast(kBoxMarginRelative) *
+                                          max(max(abs(o[0]), abs(o[1])), abs(o[2]));
         V t_enter = f[tnear], t_exit = f[tfar];
         for (int axis = 0; axis < 3; ++axis) {
-            const V t0 = (lo[axis] - margin - o[axis]) * inv[axis];
-            const V t1 = (hi[axis] + margin - o[axis]) * inv[axis];
+            const V t0 = (box.lo[axis] - margin - o[axis]) * inv[axis];
+            const V t1 = (box.hi[axis] + margin - o[axis]) * inv[axis];
             t_enter = max(min(t0, t1), t_enter);
             t_exit = min(max(t1, t0), t_exit);
         }
-        const unsigned keep = V::bits(t_enter <= t_exit) & valid;
-        const unsigned drop = valid & ~keep;
-        const std::size_t keep_count = static_cast<std::size_t>(std::popcount(keep));
-        for (int axis = 0; axis < 3; ++axis) {
-            result.positive[axis] += static_cast<std::size_t>(
-                std::popcount(V::bits(f[dx + axis] >= zero) & keep));
-        }
+        return V::bits(t_enter <= t_exit);
+    }
 
-        for (int k = 0; k < kRayFields; ++k) {
-            const V packed = compress(keep, f[k]);
-            if (!kInPlace) {
-                packed.store(out.fields[k] + kept);  // out has slack past its end
-            } else if (kept + W <= n) {
-                packed.store(rays.fields[k] + kept);
-            } else {  // the last block: store only the rays kept, not past the stream's end
-                float lanes[W];
-                packed.store(lanes);
-                std::memcpy(rays.fields[k] + kept, lanes, keep_count * sizeof(float));
-            }
-            if (kInPlace) compress(drop, f[k]).store(out.fields[k] + dropped);
+    /// Adds the lanes in `lanes` to the count and the positive directions of `result`.
+    void count(unsigned lanes, FilterResult& result) const {
+        const V zero = V::broadcast(0.0f);
+        result.count += static_cast<std::size_t>(std::popcount(lanes));
+        for (int axis = 0; axis < 3; ++axis) {
+            result.positive[axis] +=
+                static_cast<std::size_t>(std::popcount(V::bits(f[dx + axis] >= zero) & lanes));
         }
-        kept += keep_count;
+    }
+
+    /// Stores the lanes in `lanes`, packed, at record `at` of `out`, writing whole vectors
+    /// (out must have slack past the records written, as every RayStreamStorage has).
+    void store_packed(unsigned lanes, const RayStream& out, std::size_t at) const {
+        for (int k = 0; k < kRayFields; ++k) compress(lanes, f[k]).store(out.fields[k] + at);
+    }
+
+    /// The same into `rays` itself, never past its `end`: the rays there are not ours.
+    void store_packed_until(unsigned lanes, const RayStream& rays, std::size_t at,
+                            std::size_t end) const {
+        constexpr std::size_t W = V::kWidth;
+        if (at + W <= end) {
+            store_packed(lanes, rays, at);
+            return;
+        }
+        const auto n = static_cast<std::size_t>(std::popcount(lanes));
+        for (int k = 0; k < kRayFields; ++k) {
+            float packed[W];
+            compress(lanes, f[k]).store(packed);
+            std::memcpy(rays.fields[k] + at, packed, n * sizeof(float));
+        }
+    }
+};
+
+template <typename V>
+unsigned valid_lanes(std::size_t at, std::size_t n) {
+    constexpr std::size_t W = V::kWidth;
+    return n - at >= W ? (1u << W) - 1 : (1u << (n - at)) - 1;
+}
+
+/// The PartitionKernel of kernels.h.
+template <typename V>
+FilterResult partition_rays_with(RayStream rays, const Aabb& box, float box_margin,
+                                 RayStream scratch) {
+    const BoxLanes<V> lanes(box, box_margin);
+    const std::size_t n = rays.size;
+    FilterResult kept;
+    std::size_t dropped = 0;
+    for (std::size_t at = 0; at < n; at += V::kWidth) {
+        RayBlock<V> block;
+        block.load(rays, at);
+        const unsigned valid = valid_lanes<V>(at, n);
+        const unsigned keep = block.overlaps(lanes) & valid;
+        const unsigned drop = valid & ~keep;
+        block.store_packed_until(keep, rays, kept.count, n);
+        block.store_packed(drop, scratch, dropped);
+        block.count(keep, kept);
         dropped += static_cast<std::size_t>(std::popcount(drop));
     }
-    if (kInPlace) {
-        for (int k = 0; k < kRayFields; ++k) {
-            std::memcpy(rays.fields[k] + kept, out.fields[k], dropped * sizeof(float));
-        }
+    for (int k = 0; k < kRayFields; ++k) {
+        std::memcpy(rays.fields[k] + kept.count, scratch.fields[k], dropped * sizeof(float));
     }
-    result.count = kept;
+    return kept;
+}
+
+/// The SplitKernel of kernels.h: one pass for both children.
+template <typename V>
+SplitResult split_rays_with(RayStream rays, const Aabb& near_box, float near_margin,
+                            const Aabb& far_box, float far_margin, RayStream scratch,
+                            RayStream far_out) {
+    const BoxLanes<V> near_lanes(near_box, near_margin), far_lanes(far_box, far_margin);
+    const std::size_t n = rays.size;
+    SplitResult result;
+    std::size_t dropped = 0;
+    for (std::size_t at = 0; at < n; at += V::kWidth) {
+        RayBlock<V> block;
+        block.load(rays, at);
+        const unsigned valid = valid_lanes<V>(at, n);
+        const unsigned near = block.overlaps(near_lanes) & valid;
+        const unsigned far = block.overlaps(far_lanes) & valid;
+        const unsigned drop = valid & ~near;
+        block.store_packed(far, far_out, result.far.count);
+        block.store_packed_until(near, rays, result.near.count, n);
+        block.store_packed(drop, scratch, dropped);
+        block.count(near, result.near);
+        block.count(far, result.far);
+        dropped += static_cast<std::size_t>(std::popcount(drop));
+    }
+    for (int k = 0; k < kRayFields; ++k) {
+        std::memcpy(rays.fields[k] + result.near.count, scratch.fields[k], dropped * sizeof(float));
+    }
     return result;
 }
 

@@ -15,7 +15,7 @@
 namespace glint::simd {
 
 Kernels kernels_avx2() {
-    return {filter_rays_with<VFloat8, true>, filter_rays_with<VFloat8, false>, intersect_leaf_with<VFloat8>};
+    return {partition_rays_with<VFloat8>, split_rays_with<VFloat8>, intersect_leaf_with<VFloat8>};
 }
 
 }  // namespace glint::simd

@@ -19,7 +19,7 @@
 namespace glint::simd {
 
 Kernels kernels_avx512() {
-    return {filter_rays_with<VFloat16, true>, filter_rays_with<VFloat16, false>, intersect_leaf_with<VFloat16>};
+    return {partition_rays_with<VFloat16>, split_rays_with<VFloat16>, intersect_leaf_with<VFloat16>};
 }
 
 }  // namespace glint::simd

@@ -6,7 +6,7 @@
 namespace glint::simd {
 
 Kernels kernels_scalar() {
-    return {filter_rays_with<VFloat1, true>, filter_rays_with<VFloat1, false>,
+    return {partition_rays_with<VFloat1>, split_rays_with<VFloat1>,
             intersect_leaf_with<VFloat1>};
 }
 

@@ -15,7 +15,7 @@
 namespace glint::simd {
 
 Kernels kernels_sse4() {
-    return {filter_rays_with<VFloat4, true>, filter_rays_with<VFloat4, false>, intersect_leaf_with<VFloat4>};
+    return {partition_rays_with<VFloat4>, split_rays_with<VFloat4>, intersect_leaf_with<VFloat4>};
 }
 
 }  // namespace glint::simd
