@@ -2,7 +2,7 @@
 //  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit;
-//  - the filters (partition, and the split into both children at once) against
+//  - the filters (the partition, and the split into both children at once) against
 //    ray_overlaps_box: the rays kept, their order, the counts of positive directions, every
 //    field moved with its ray, nothing written past the stream.
 
@@ -101,14 +101,16 @@ Kept kept_by_slab_test(const simd::RayStream& s, const Aabb& box) {
     return kept;
 }
 
-// `stream` holds the kept rays first, then the others, each in order, with all their
-// fields; the records of `all` past the stream's end are untouched.
+// `stream` holds the kept rays first, in order, with all their fields, then (if
+// `keeps_dropped`) the others in order; the records of `all` past the stream's end are
+// untouched.
 void expect_partitioned(const simd::RayStream& stream, const simd::RayStream& all,
                         const simd::RayStream& original, const Kept& kept,
-                        const simd::FilterResult& result, const std::string& where) {
+                        const simd::FilterResult& result, bool keeps_dropped,
+                        const std::string& where) {
     ASSERT_EQ(result.count, kept.ids.size()) << where;
     EXPECT_EQ(result.positive, kept.positive) << where;
-    for (std::size_t j = 0; j < stream.size; ++j) {
+    for (std::size_t j = 0; j < (keeps_dropped ? stream.size : kept.ids.size()); ++j) {
         const std::uint32_t id = j < kept.ids.size() ? kept.ids[j] : kept.dropped[j - kept.ids.size()];
         for (int f = 0; f < simd::kRayFields; ++f) {
             ASSERT_EQ(std::bit_cast<std::uint32_t>(stream.fields[f][j]),
@@ -149,12 +151,11 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             const Kept near = kept_by_slab_test(original.first(n), box);
             const Kept far = kept_by_slab_test(original.first(n), far_box);
             const simd::FilterResult parted = k.partition(stream, box, box_margin(box), scratch.view(n));
-            expect_partitioned(stream, all, original, near, parted, where + ", partition");
-            const simd::SplitResult split =
-                k.split(stream_for_split, box, box_margin(box), far_box, box_margin(far_box),
-                        scratch.view(n), far_out.view(n));
-            expect_partitioned(stream_for_split, split_storage.view(n + 8), original,
-                               near, split.near, where + ", split near");
+            expect_partitioned(stream, all, original, near, parted, true, where + ", partition");
+            const simd::SplitResult split = k.split(stream_for_split, box, box_margin(box),
+                                                    far_box, box_margin(far_box), far_out.view(n));
+            expect_partitioned(stream_for_split, split_storage.view(n + 8), original, near,
+                               split.near, false, where + ", split near");
             ASSERT_EQ(split.far.count, far.ids.size()) << where;
             EXPECT_EQ(split.far.positive, far.positive) << where;
             const simd::RayStream copied = far_out.view(n);

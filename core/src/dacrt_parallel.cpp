@@ -166,10 +166,11 @@ public:
           pool_(buffers.scratch) {}
 
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
-    /// task until it returns.
+    /// task until it returns. `may_spawn`: whether the caller's stream may be discarded,
+    /// true only when every node above that shares it has spawned (see below).
     void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
                  simd::RayStream rays, const std::array<std::size_t, 3>& positive,
-                 std::size_t depth, TaskScratch& scratch) {
+                 std::size_t depth, TaskScratch& scratch, bool may_spawn) {
         DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
@@ -194,35 +195,38 @@ public:
         const Aabb& near_box = near_bounds.box;
         const Aabb& far_box = far_bounds.box;
 
-        const bool spawn = depth < options_.parallel_max_depth &&
+        const bool spawn = may_spawn && depth < options_.parallel_max_depth &&
                            rays.size >= options_.parallel_min_rays &&
                            rays.size * tri_count >= options_.parallel_min_work;
         stats.box_tests += 2 * rays.size;  // the near and the far filter each test every ray
-        const simd::RayStream dropped = scratch.dropped.view(rays.size);
         if (!spawn) {
-            // The far child re-filters after the near child, whose hits then cull its rays.
+            // The far child re-filters the same stream after the near child, whose hits then
+            // cull its rays; so the near child's filter must keep every ray (in the stream's
+            // tail), and nothing below may discard them.
+            const simd::RayStream dropped = scratch.dropped.view(rays.size);
             const simd::FilterResult near = kernels_.partition(rays, near_box, box_margin(near_box), dropped);
             recurse(near_begin, near_end, near_bounds, rays.first(near.count), near.positive,
-                    depth + 1, scratch);
+                    depth + 1, scratch, false);
             const simd::FilterResult far = kernels_.partition(rays, far_box, box_margin(far_box), dropped);
             recurse(far_begin, far_end, far_bounds, rays.first(far.count), far.positive,
-                    depth + 1, scratch);
+                    depth + 1, scratch, false);
             return;
         }
         // Parallel: one pass filters for both children; the far child traces its own copy
-        // while the near child permutes `rays`.
+        // while the near child permutes `rays`. Nothing reads this stream afterwards (every
+        // node above that shares it spawned too), so the rays neither child keeps are dropped.
         TaskScratch& far_scratch = pool_.acquire(rays.size);
         const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
         const simd::SplitResult filtered = kernels_.split(
-            rays, near_box, box_margin(near_box), far_box, box_margin(far_box), dropped, far_rays);
+            rays, near_box, box_margin(near_box), far_box, box_margin(far_box), far_rays);
         fork_join(
             [&] {
                 recurse(near_begin, near_end, near_bounds, rays.first(filtered.near.count),
-                        filtered.near.positive, depth + 1, scratch);
+                        filtered.near.positive, depth + 1, scratch, true);
             },
             [&] {
                 recurse(far_begin, far_end, far_bounds, far_rays.first(filtered.far.count),
-                        filtered.far.positive, depth + 1, far_scratch);
+                        filtered.far.positive, depth + 1, far_scratch, true);
             });
         pool_.release(far_scratch);
     }
@@ -302,7 +306,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     buffers.scratch.reset_stats();
     ParallelDacrt tracer(scene, options, keys, buffers);
     tracer.recurse(0, buffers.triangles.size(), bounds_of(buffers.triangles), records, positive,
-                   0, buffers.scratch.root());
+                   0, buffers.scratch.root(), true);
 
     // Reproduce t, u, v of each winner with the same kernel.
     parallel_for_index(rays.size(), [&](std::size_t i) {

@@ -118,28 +118,20 @@ FilterResult partition_rays_with(RayStream rays, const Aabb& box, float box_marg
 /// The SplitKernel of kernels.h: one pass for both children.
 template <typename V>
 SplitResult split_rays_with(RayStream rays, const Aabb& near_box, float near_margin,
-                            const Aabb& far_box, float far_margin, RayStream scratch,
-                            RayStream far_out) {
+                            const Aabb& far_box, float far_margin, RayStream far_out) {
     const BoxLanes<V> near_lanes(near_box, near_margin), far_lanes(far_box, far_margin);
     const std::size_t n = rays.size;
     SplitResult result;
-    std::size_t dropped = 0;
     for (std::size_t at = 0; at < n; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
         const unsigned valid = valid_lanes<V>(at, n);
         const unsigned near = block.overlaps(near_lanes) & valid;
         const unsigned far = block.overlaps(far_lanes) & valid;
-        const unsigned drop = valid & ~near;
         block.store_packed(far, far_out, result.far.count);
         block.store_packed_until(near, rays, result.near.count, n);
-        block.store_packed(drop, scratch, dropped);
         block.count(near, result.near);
         block.count(far, result.far);
-        dropped += static_cast<std::size_t>(std::popcount(drop));
-    }
-    for (int k = 0; k < kRayFields; ++k) {
-        std::memcpy(rays.fields[k] + result.near.count, scratch.fields[k], dropped * sizeof(float));
     }
     return result;
 }

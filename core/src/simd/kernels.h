@@ -28,15 +28,15 @@ struct FilterResult {
 using PartitionKernel = FilterResult (*)(RayStream rays, const Aabb& box, float box_margin,
                                          RayStream scratch);
 
-/// Both children's filters in one pass: the rays that may hit inside `near_box` are
-/// partitioned in place as by the PartitionKernel, and those that may hit inside `far_box`
-/// are copied into `far_out` (at least rays.size rays), in order.
+/// Both children's filters in one pass, for a split whose stream is not needed afterwards:
+/// the rays that may hit inside `near_box` are moved to the front of `rays` in their order
+/// (what follows them is unspecified), and those that may hit inside `far_box` are copied
+/// into `far_out` (at least rays.size rays), in order.
 struct SplitResult {
     FilterResult near, far;
 };
 using SplitKernel = SplitResult (*)(RayStream rays, const Aabb& near_box, float near_margin,
-                                    const Aabb& far_box, float far_margin, RayStream scratch,
-                                    RayStream far_out);
+                                    const Aabb& far_box, float far_margin, RayStream far_out);
 
 /// The closest hit so far of each ray of a leaf, in stream order: t, and the triangle id as
 /// the bits of a float (kMissPrim for none). Arrays of at least rays.size + kMaxLanes.
