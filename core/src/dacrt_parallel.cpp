@@ -240,17 +240,19 @@ private:
               TaskScratch& scratch) {
         ++scratch.stats.leaves;
         scratch.stats.pair_tests += rays.size * (tri_end - tri_begin);
+        // The kernel starts from the record's bound, not the shared key: a candidate it keeps
+        // at t == tfar with a larger id than the key's is then rejected by the atomic min, so
+        // only rays that found a candidate touch their key.
         const simd::LeafBest best = scratch.leaf.best_for(rays.size);
-        for (std::size_t i = 0; i < rays.size; ++i) {
-            const std::uint64_t key = keys_[rays.ray_id(i)].load(std::memory_order_relaxed);
-            best.t[i] = from_ordered_bits(std::uint32_t(key >> 32));
-            best.prim[i] = std::bit_cast<float>(static_cast<std::uint32_t>(key));
-        }
-        kernels_.leaf(rays, range(tri_begin, tri_end), scene_.full.data(), best);
         float* const tfar = rays.fields[simd::tfar];
+        std::copy_n(tfar, rays.size, best.t);
+        std::fill_n(best.prim, rays.size, std::bit_cast<float>(kMissPrim));
+        kernels_.leaf(rays, range(tri_begin, tri_end), scene_.full.data(), best);
         for (std::size_t i = 0; i < rays.size; ++i) {
+            const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
+            if (prim == kMissPrim) continue;
             std::atomic<std::uint64_t>& key = keys_[rays.ray_id(i)];
-            const std::uint64_t mine = hit_key(best.t[i], std::bit_cast<std::uint32_t>(best.prim[i]));
+            const std::uint64_t mine = hit_key(best.t[i], prim);
             // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
             std::uint64_t current = key.load(std::memory_order_relaxed);
             while (mine < current &&

@@ -34,8 +34,7 @@ struct RaySlab {
 
 inline float safe_inverse(float d) {
     constexpr float kTiny = 1e-20f;  // 1/kTiny stays finite, so (lo - o) * inv is never NaN
-    if (std::fabs(d) < kTiny) d = std::signbit(d) ? -kTiny : kTiny;
-    return 1.0f / d;
+    return 1.0f / (std::fabs(d) < kTiny ? std::copysign(kTiny, d) : d);  // a select, no branch
 }
 
 inline RaySlab make_ray_slab(const Ray& r) {
