@@ -63,22 +63,29 @@ void flatten(const Scene& scene, FlatScene& out) {
         const Mesh& mesh = scene.meshes[inst.mesh];
         const Eigen::Matrix4f& m = inst.transform;
         const bool identity = m.isIdentity(0.0f);
-        const Eigen::Matrix3f normal_matrix = m.topLeftCorner<3, 3>().inverse().transpose();
+        const Vec3* positions = mesh.positions.data();
+        const Vec3* normals = mesh.normals.data();
+        if (!identity) {
+            // Each vertex once (a mesh's vertices are shared by about six faces each); the
+            // values are those a per-corner transform would give.
+            const std::size_t n = mesh.positions.size();
+            if (out.world_vertices.size() < 2 * n) out.world_vertices.resize(2 * n);
+            Vec3* world = out.world_vertices.data();
+            const Eigen::Matrix3f normal_matrix = m.topLeftCorner<3, 3>().inverse().transpose();
+            parallel_for_index(n, [&](std::size_t v) {
+                world[v] = transform_point(m, mesh.positions[v]);
+                world[n + v] = transform_normal(normal_matrix, mesh.normals[v]);
+            }, 4096);
+            positions = world;
+            normals = world + n;
+        }
         parallel_for_index(mesh.faces.size(), [&](std::size_t f) {
             const auto& face = mesh.faces[f];
-            Vec3 p[3], n[3];
-            Vec2 uv[3];
-            for (int k = 0; k < 3; ++k) {
-                const std::uint32_t index = face[k];
-                p[k] = identity ? mesh.positions[index]
-                                : transform_point(m, mesh.positions[index]);
-                n[k] = identity ? mesh.normals[index]
-                                : transform_normal(normal_matrix, mesh.normals[index]);
-                uv[k] = mesh.texcoords[index];
-            }
             const auto id = static_cast<std::uint32_t>(base + f);
-            out.full[id] = make_full_triangle(p[0], p[1], p[2], n[0], n[1], n[2], uv[0],
-                                              uv[1], uv[2], inst.material);
+            out.full[id] = make_full_triangle(
+                positions[face[0]], positions[face[1]], positions[face[2]], normals[face[0]],
+                normals[face[1]], normals[face[2]], mesh.texcoords[face[0]],
+                mesh.texcoords[face[1]], mesh.texcoords[face[2]], inst.material);
             out.triangles[id] = make_triangle(out.full[id], id);
         }, 4096);
         base += mesh.faces.size();

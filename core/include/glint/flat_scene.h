@@ -13,6 +13,10 @@ struct FlatScene {
     std::vector<FullTriangle> full;   // indexed by triangle id
     std::vector<Material> materials;
 
+    /// flatten's scratch, kept so that a frame allocates nothing: an instance's vertices
+    /// (positions, then normals) in world space, each transformed once for all its faces.
+    std::vector<Vec3> world_vertices;
+
     std::size_t size() const { return full.size(); }
 };
 
