@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -54,6 +55,10 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
     std::vector<Hit> hits(rays.size()), reference(rays.size());
     trace_dacrt_reference(s.flat, rays, reference);  // untimed: the answers must not change
     const auto threads = static_cast<int>(state.range(0));
+    // TBB caps its workers at the core count unless told otherwise: above it, a global
+    // control (held for the whole case, as glint's main holds one) makes the arena real.
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
     FlatScene flat;
     DacrtWorkspace workspace;  // kept across frames, as the renderer does
@@ -63,7 +68,9 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
             trace_dacrt(flat, rays, hits, {}, workspace);
         });
     };
-    frame();  // untimed warm-up: first-touch page faults and TBB start-up are not a frame's cost
+    // Untimed warm-up frames: first-touch page faults, the workspace's pools reaching their
+    // sizes and TBB's start-up are not a frame's cost in a renderer that runs for minutes.
+    for (int i = 0; i < 5; ++i) frame();
     for (auto _ : state) {
         frame();
         benchmark::DoNotOptimize(hits.data());
@@ -107,8 +114,11 @@ void BM_DacrtIsa(benchmark::State& state, std::string scene_name, RayKind kind, 
 void BM_Flatten(benchmark::State& state, std::string scene_name) {
     const BenchScene& s = bench_scene(scene_name);
     const auto threads = static_cast<int>(state.range(0));
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
     FlatScene flat;
+    arena.execute([&] { flatten(s.scene, flat); });  // untimed warm-up: first-touch page faults
     for (auto _ : state) {
         arena.execute([&] { flatten(s.scene, flat); });
         benchmark::DoNotOptimize(flat.full.data());

@@ -19,6 +19,7 @@
 //    intersected once more with the same kernel, which reproduces t, u and v bit for bit.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cassert>
@@ -70,26 +71,33 @@ struct TaskScratch {
     simd::RayStreamStorage dropped;  // the rays a filter drops, while it runs
     LeafScratch leaf;
     DacrtStats stats;                // this call's counters, summed at the end
+    std::size_t depth = 0;           // the pool's free list it belongs to
 };
 
 /// Every task scratch of a workspace: the root's, and those the far children of parallel
-/// splits borrow. Best fit on the ray capacity, so that after the first frame every split
-/// finds one large enough and nothing is allocated (a fresh multi-megabyte buffer costs
-/// page faults). A mutex guards the free list; a split takes it twice.
+/// splits borrow. A fresh multi-megabyte buffer costs first-touch page faults (a few
+/// milliseconds, serialised in the kernel), so the pool must stop allocating after the first
+/// frames even though the schedule, and with it which task borrows which scratch, differs
+/// from frame to frame. Scratch is therefore kept per depth (streams at one depth have
+/// similar sizes from frame to frame), with best fit on capacity within a depth, and
+/// capacities are powers of two. A mutex guards the free lists; a split takes it twice.
 class TaskScratchPool {
 public:
     TaskScratch& root() { return root_; }
 
-    /// Scratch whose ray storage holds n rays if one is free, else the largest free (to grow).
-    TaskScratch& acquire(std::size_t n) {
+    /// Scratch for a far child at `depth` whose ray storage holds n rays if one is free,
+    /// else the largest free one (to grow), else a new one.
+    TaskScratch& acquire(std::size_t n, std::size_t depth) {
         std::lock_guard lock(mutex_);
-        if (free_.empty()) {
+        std::vector<TaskScratch*>& free = free_[std::min(depth, kDepths - 1)];
+        if (free.empty()) {
             all_.push_back(std::make_unique<TaskScratch>());
+            all_.back()->depth = std::min(depth, kDepths - 1);
             return *all_.back();
         }
         const auto capacity = [](const TaskScratch* t) { return t->rays.capacity(); };
-        auto chosen = free_.begin();
-        for (auto it = free_.begin(); it != free_.end(); ++it) {
+        auto chosen = free.begin();
+        for (auto it = free.begin(); it != free.end(); ++it) {
             const bool fits = capacity(*it) >= n, chosen_fits = capacity(*chosen) >= n;
             if ((fits && (!chosen_fits || capacity(*it) < capacity(*chosen))) ||
                 (!fits && !chosen_fits && capacity(*it) > capacity(*chosen))) {
@@ -97,13 +105,13 @@ public:
             }
         }
         TaskScratch& scratch = **chosen;
-        free_.erase(chosen);
+        free.erase(chosen);
         return scratch;
     }
 
     void release(TaskScratch& scratch) {
         std::lock_guard lock(mutex_);
-        free_.push_back(&scratch);
+        free_[scratch.depth].push_back(&scratch);
     }
 
     /// Between traces (no task running): zeroes every counter.
@@ -124,10 +132,11 @@ public:
     }
 
 private:
+    static constexpr std::size_t kDepths = 64;
     std::mutex mutex_;
     TaskScratch root_;
     std::vector<std::unique_ptr<TaskScratch>> all_;
-    std::vector<TaskScratch*> free_;
+    std::array<std::vector<TaskScratch*>, kDepths> free_;
 };
 
 }  // namespace
@@ -215,7 +224,7 @@ public:
         // Parallel: one pass filters for both children; the far child traces its own copy
         // while the near child permutes `rays`. Nothing reads this stream afterwards (every
         // node above that shares it spawned too), so the rays neither child keeps are dropped.
-        TaskScratch& far_scratch = pool_.acquire(rays.size);
+        TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
         const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
         const simd::SplitResult filtered = kernels_.split(
             rays, near_box, box_margin(near_box), far_box, box_margin(far_box), far_rays);

@@ -5,6 +5,7 @@
 // a prefix of its parent's, so filtering moves rays in place and a level reads its rays
 // linearly.
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <vector>
@@ -55,10 +56,12 @@ inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint
 /// a stream that is its output.
 class RayStreamStorage {
 public:
-    /// A stream of n rays (contents kept when n fits the capacity, lost otherwise).
+    /// A stream of n rays (contents kept when n fits the capacity, lost otherwise). The
+    /// capacity grows to powers of two, so that storages reused for streams of varying size
+    /// (the tracer's pool) soon all fit and stop allocating.
     RayStream view(std::size_t n) {
         if (n > capacity_) {
-            capacity_ = n;
+            capacity_ = std::bit_ceil(std::max<std::size_t>(n, 64));
             data_.assign(kRayFields * stride(), 0.0f);
         }
         RayStream s;
