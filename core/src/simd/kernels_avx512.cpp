@@ -8,10 +8,11 @@
 
 #pragma GCC push_options
 #pragma GCC target("avx512f")
-// GCC 12's avx512fintrin.h trips its own -Wmaybe-uninitialized in _mm512_min_ps and
+// GCC 12's avx512fintrin.h trips its own -W(maybe-)uninitialized in _mm512_min_ps and
 // _mm512_max_ps (GCC bug 105593, fixed in GCC 13).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "vfloat_avx512.h"
 #include "filter_kernel.h"
 #include "leaf_kernel.h"

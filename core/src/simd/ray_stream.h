@@ -52,15 +52,15 @@ inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint
 }
 
 /// Owns the arrays of a stream. Each array has kMaxLanes floats of slack past the capacity,
-/// so a kernel may load a whole vector at a stream's last ray, and write one past the end of
-/// a stream that is its output.
+/// so a kernel may load a whole vector at a stream's last ray, and store whole vectors into
+/// a stream that is its output (the lanes past the records it writes land in the slack).
 class RayStreamStorage {
 public:
     /// A stream of n rays (contents kept when n fits the capacity, lost otherwise). The
     /// capacity grows to powers of two, so that storages reused for streams of varying size
     /// (the tracer's pool) soon all fit and stop allocating.
     RayStream view(std::size_t n) {
-        if (n > capacity_) {
+        if (n > capacity_ || data_.empty()) {  // never null fields, even for no rays
             capacity_ = std::bit_ceil(std::max<std::size_t>(n, 64));
             data_.assign(kRayFields * stride(), 0.0f);
         }
