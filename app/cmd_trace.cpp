@@ -100,8 +100,8 @@ Command add_trace_command(CLI::App& app) {
                     "DACRT) or oracle (brute force); all give identical hits")
         ->check(CLI::IsMember({"dacrt", "reference", "oracle"}));
     cmd->add_option("--isa", args->isa,
-                    "SIMD width of the dacrt leaves: auto (widest supported), scalar, sse4, avx2, "
-                    "avx512; every choice gives identical hits")
+                    "SIMD width of the dacrt filters and leaves: auto (widest supported), "
+                    "scalar, sse4, avx2, avx512; every choice gives identical hits")
         ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
     cmd->add_flag("--json", args->json, "print one line of JSON instead of the table");
     return {cmd, [args] { return run_trace(*args); }};

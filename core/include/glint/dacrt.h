@@ -57,8 +57,8 @@ struct DacrtOptions {
     /// Isolation is tried only this close to the root.
     std::size_t isolate_max_depth = 24;
 
-    /// trace_dacrt only: the instruction set of the leaves (the answers are the same for
-    /// every one). An ISA the CPU lacks is an error.
+    /// trace_dacrt only: the instruction set of the filters and leaves (the answers are the
+    /// same for every one). An ISA the CPU lacks is an error.
     Isa isa = Isa::automatic;
 
     /// trace_dacrt only: the split of the remaining triangles.

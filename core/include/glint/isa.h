@@ -1,5 +1,5 @@
 #pragma once
-// The SIMD instruction sets the tracer's leaves can use, chosen once at run time.
+// The SIMD instruction sets the tracer's filters and leaves can use, chosen once at run time.
 
 #include <optional>
 #include <string>
