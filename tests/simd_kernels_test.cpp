@@ -89,7 +89,8 @@ Kept kept_by_slab_test(const simd::RayStream& s, const Aabb& box) {
     Kept kept;
     for (std::size_t i = 0; i < s.size; ++i) {
         const Vec3 origin = s.origin(i);
-        const Vec3 inv{s.fields[simd::ix][i], s.fields[simd::iy][i], s.fields[simd::iz][i]};
+        const Vec3 inv{safe_inverse(s.fields[simd::dx][i]), safe_inverse(s.fields[simd::dy][i]),
+                       safe_inverse(s.fields[simd::dz][i])};
         const bool keep = ray_overlaps_box(origin, inv, s.fields[simd::tnear][i],
                                            s.fields[simd::tfar][i], box,
                                            box_margin(box) + ray_margin(origin));

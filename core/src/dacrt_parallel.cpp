@@ -1,7 +1,7 @@
 // The task-parallel divide-and-conquer tracer.
 //
 // Design (docs/tracer.md has the measured trade-offs):
-//  - Rays move as a structure-of-arrays stream of 48-byte records (simd/ray_stream.h). A
+//  - Rays move as a structure-of-arrays stream of 36-byte records (simd/ray_stream.h). A
 //    node partitions its stream in place for the near child with the SIMD filter, recurses,
 //    then partitions the same stream for the far child (each child re-filters the parent's
 //    rays, as in Mora's DACRT), so a serial subtree allocates nothing.

@@ -45,7 +45,7 @@ struct DacrtOptions {
     /// A node must hold at least this many rays to spawn.
     std::size_t parallel_min_rays = 256;
     /// Splits spawn only this close to the root; each spawn copies the far child's rays, so
-    /// this bounds the extra memory to parallel_max_depth x rays x 48 bytes.
+    /// this bounds the extra memory to parallel_max_depth x rays x 36 bytes.
     std::size_t parallel_max_depth = 16;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
@@ -101,7 +101,7 @@ private:
     std::unique_ptr<Buffers> buffers_;
 };
 
-/// The task-parallel tracer (oneTBB), with rays moved in memory as 48-byte records (after
+/// The task-parallel tracer (oneTBB), with rays moved in memory as 36-byte records (after
 /// Afra 2012, "Incoherent ray tracing without acceleration structures"). Runs in the caller's
 /// task arena, so a tbb::global_control or task_arena limits its threads. Answers are
 /// bit-identical to trace_dacrt_reference and the oracle for any thread count.

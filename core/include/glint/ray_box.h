@@ -32,9 +32,13 @@ struct RaySlab {
     float margin = 0;  // ray_margin(origin)
 };
 
+/// Direction components smaller than this are replaced by it (with their sign): 1/kTinyDirection
+/// stays finite, so (lo - o) * inv is never NaN.
+inline constexpr float kTinyDirection = 1e-20f;
+
 inline float safe_inverse(float d) {
-    constexpr float kTiny = 1e-20f;  // 1/kTiny stays finite, so (lo - o) * inv is never NaN
-    return 1.0f / (std::fabs(d) < kTiny ? std::copysign(kTiny, d) : d);  // a select, no branch
+    // A select, no branch; the SIMD filter (simd/filter_kernel.h) does the same per lane.
+    return 1.0f / (std::fabs(d) < kTinyDirection ? std::copysign(kTinyDirection, d) : d);
 }
 
 inline RaySlab make_ray_slab(const Ray& r) {

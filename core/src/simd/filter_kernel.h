@@ -35,10 +35,18 @@ struct RayBlock {
         for (int k = 0; k < kRayFields; ++k) f[k] = V::load(rays.fields[k] + at);
     }
 
+    /// safe_inverse of the directions, per lane: the same select and the same division.
+    void inverse_directions(V inv[3]) const {
+        const V tiny = V::broadcast(kTinyDirection);
+        for (int axis = 0; axis < 3; ++axis) {
+            const V d = f[dx + axis];
+            inv[axis] = V::broadcast(1.0f) / select(abs(d) < tiny, flip_sign(tiny, d), d);
+        }
+    }
+
     /// ray_overlaps_box per lane, with margin = box margin + ray_margin(origin), as bits.
-    unsigned overlaps(const BoxLanes<V>& box) const {
+    unsigned overlaps(const BoxLanes<V>& box, const V inv[3]) const {
         const V o[3] = {f[ox], f[oy], f[oz]};
-        const V inv[3] = {f[ix], f[iy], f[iz]};
         const V margin = box.margin + V::broadcast(kBoxMarginRelative) *
                                           max(max(abs(o[0]), abs(o[1])), abs(o[2]));
         V t_enter = f[tnear], t_exit = f[tfar];
@@ -101,8 +109,10 @@ FilterResult partition_rays_with(RayStream rays, const Aabb& box, float box_marg
     for (std::size_t at = 0; at < n; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
+        V inv[3];
+        block.inverse_directions(inv);
         const unsigned valid = valid_lanes<V>(at, n);
-        const unsigned keep = block.overlaps(lanes) & valid;
+        const unsigned keep = block.overlaps(lanes, inv) & valid;
         const unsigned drop = valid & ~keep;
         block.store_packed_until(keep, rays, kept.count, n);
         block.store_packed(drop, scratch, dropped);
@@ -125,9 +135,11 @@ SplitResult split_rays_with(RayStream rays, const Aabb& near_box, float near_mar
     for (std::size_t at = 0; at < n; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
+        V inv[3];
+        block.inverse_directions(inv);  // once for both boxes
         const unsigned valid = valid_lanes<V>(at, n);
-        const unsigned near = block.overlaps(near_lanes) & valid;
-        const unsigned far = block.overlaps(far_lanes) & valid;
+        const unsigned near = block.overlaps(near_lanes, inv) & valid;
+        const unsigned far = block.overlaps(far_lanes, inv) & valid;
         block.store_packed(far, far_out, result.far.count);
         block.store_packed_until(near, rays, result.near.count, n);
         block.count(near, result.near);

@@ -11,15 +11,17 @@
 #include <vector>
 
 #include "glint/ray.h"
-#include "glint/ray_box.h"
 #include "glint/vec.h"
 #include "lanes.h"
 
 namespace glint::simd {
 
-/// The fields of a ray record: 48 bytes a ray. The id is stored as the bits of a float (the
-/// kernels only move it), so that every field is moved by the same code.
-enum RayField { ox, oy, oz, dx, dy, dz, ix, iy, iz, tnear, tfar, id, kRayFields };
+/// The fields of a ray record: 36 bytes a ray. The id is stored as the bits of a float (the
+/// kernels only move it), so that every field is moved by the same code. The inverse
+/// directions the slab test needs are not stored: the filter computes them (three vector
+/// divisions a block), which costs less than moving them through every level, since the top
+/// levels' streams do not fit in cache.
+enum RayField { ox, oy, oz, dx, dy, dz, tnear, tfar, id, kRayFields };
 
 /// A view of `size` rays; the arrays belong to a RayStreamStorage.
 struct RayStream {
@@ -41,10 +43,8 @@ struct RayStream {
 /// reaches a leaf.
 inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint32_t ray_id) {
     const bool traceable = ray_is_traceable(r);
-    const Vec3 inv = make_ray_slab(r).inv_direction;
     const float values[kRayFields] = {r.origin.x,    r.origin.y,    r.origin.z,
                                       r.direction.x, r.direction.y, r.direction.z,
-                                      inv.x,         inv.y,         inv.z,
                                       traceable ? r.tnear : kInfinity,
                                       traceable ? r.tfar : -kInfinity,
                                       std::bit_cast<float>(ray_id)};
