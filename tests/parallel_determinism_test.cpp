@@ -102,6 +102,25 @@ TEST(ParallelDacrt, DegenerateScenesStayBoundedAndExact) {
     }
 }
 
+// Few rays among many triangles: the cost rule turns nodes into leaves early (fewer, larger
+// leaves, more pair tests), and the answers stay the oracle's with it on and off.
+TEST(ParallelDacrt, CostRuleMakesEarlierLeavesWithTheSameAnswers) {
+    for (SoupKind kind : {SoupKind::uniform, SoupKind::clustered}) {
+        const FlatScene flat = testing::make_soup(kind, 4000, 41);
+        const auto rays = testing::mixed_rays(flat, 400, 43);
+        std::vector<Hit> expected(rays.size()), by_cost(rays.size()), thesis(rays.size());
+        trace_oracle(flat, rays, expected);
+        DacrtOptions thesis_rule;
+        thesis_rule.leaf_cost_ratio = 0;
+        const DacrtStats cost_stats = trace_dacrt(flat, rays, by_cost, DacrtOptions{});
+        const DacrtStats thesis_stats = trace_dacrt(flat, rays, thesis, thesis_rule);
+        EXPECT_TRUE(testing::hits_identical(expected, by_cost)) << testing::to_string(kind);
+        EXPECT_TRUE(testing::hits_identical(expected, thesis)) << testing::to_string(kind);
+        EXPECT_LT(cost_stats.leaves, thesis_stats.leaves) << testing::to_string(kind);
+        EXPECT_GT(cost_stats.pair_tests, thesis_stats.pair_tests) << testing::to_string(kind);
+    }
+}
+
 // A workspace reused across calls of different sizes and scenes gives the answers a fresh
 // one gives.
 TEST(ParallelDacrt, ReusedWorkspaceChangesNothing) {

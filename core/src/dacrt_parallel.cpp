@@ -169,6 +169,7 @@ public:
         : scene_(scene),
           options_(options),
           kernels_(simd::kernels(resolve_isa(options.isa))),
+          isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
           triangles_(buffers.triangles),
           splitter_(buffers.triangles, options),
@@ -184,7 +185,8 @@ public:
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
         if (rays.size == 0 || tri_count == 0) return;
-        if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles) {
+        if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles ||
+            cheaper_as_leaf(rays.size, tri_count)) {
             leaf(tri_begin, tri_end, rays, scratch);
             return;
         }
@@ -241,6 +243,13 @@ public:
     }
 
 private:
+    // The cost rule of DacrtOptions::leaf_cost_ratio, scaled to the leaf's width.
+    bool cheaper_as_leaf(std::size_t rays, std::size_t triangles) const {
+        const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
+        return rays * triangles < options_.parallel_min_work &&
+               16 * rays <= options_.leaf_cost_ratio * isa_lanes_ * log2_triangles;
+    }
+
     std::span<Triangle> range(std::size_t begin, std::size_t end) {
         return std::span(triangles_).subspan(begin, end - begin);
     }
@@ -274,6 +283,7 @@ private:
     const FlatScene& scene_;
     const DacrtOptions& options_;
     const simd::Kernels kernels_;
+    const std::size_t isa_lanes_;
     std::span<std::atomic<std::uint64_t>> keys_;
     std::vector<Triangle>& triangles_;
     TriangleSplitter splitter_;

@@ -35,6 +35,15 @@ struct DacrtOptions {
     std::size_t leaf_max_rays = 8;
     /// Stop splitting when at most this many triangles remain: test all pairs.
     std::size_t leaf_max_triangles = 8;
+    /// trace_dacrt only: a node is also a leaf when it has few rays for its triangles, at
+    /// most leaf_cost_ratio x log2(triangles) (rounded up), and rays x triangles is below
+    /// parallel_min_work (so a node that may spawn tasks is never made a leaf by cost).
+    /// Splitting such a node all the way down costs about log2(triangles) passes of binning
+    /// and partitioning over its triangles, and one triangle's share of a pass costs about
+    /// as much as 12 to 24 ray-triangle tests of the 16-lane leaf (measured, see
+    /// docs/performance.md), so testing every pair is cheaper. Narrower ISAs' leaves are
+    /// slower: an ISA of W lanes uses the ratio x W / 16. 0: the thesis's rule alone.
+    std::size_t leaf_cost_ratio = 16;
 
     // trace_dacrt only: when a split runs its two children as parallel tasks. Below these
     // sizes a node recurses serially (a task costs about a microsecond; a node of 2^16
