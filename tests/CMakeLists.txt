@@ -17,9 +17,10 @@ add_executable(glint_tests
     ray_file_test.cpp
     scenes_test.cpp
     tracer_oracle_test.cpp
+    triangle_bins_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
-# The SIMD-kernel test reaches the private SIMD kernels directly.
+# The SIMD-kernel and triangle-bin tests reach the tracer's private headers directly.
 target_include_directories(glint_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -322,11 +322,11 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         const float* d = records.fields[simd::dx + axis];
         for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
     }
-    buffers.triangles.assign(scene.triangles.begin(), scene.triangles.end());
+    const NodeBounds root_bounds = copy_with_bounds(scene.triangles, buffers.triangles);
 
     buffers.scratch.reset_stats();
     ParallelDacrt tracer(scene, options, keys, buffers);
-    tracer.recurse(0, buffers.triangles.size(), bounds_of(buffers.triangles), records, positive,
+    tracer.recurse(0, buffers.triangles.size(), root_bounds, records, positive,
                    0, buffers.scratch.root(), true);
 
     // Reproduce t, u, v of each winner with the same kernel.

@@ -8,20 +8,12 @@
 #include <span>
 #include <vector>
 
-#include <immintrin.h>
-
 #include "glint/dacrt.h"
 #include "glint/ray.h"
 #include "glint/triangle.h"
+#include "triangle_bins.h"
 
 namespace glint {
-
-/// What a node knows of its triangles: their union box and the box of their centroids
-/// (centroids scaled by 2, as Triangle::centroid2 gives them).
-struct NodeBounds {
-    Aabb box;
-    Aabb centroids;
-};
 
 inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
     NodeBounds b;
@@ -30,6 +22,24 @@ inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
         b.centroids.extend(t.bounds.lo + t.bounds.hi);
     }
     return b;
+}
+
+/// Copies `from` into `to` and returns bounds_of(to), in parallel chunks: the root's share
+/// of a frame that would otherwise run on one thread while the others wait.
+inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to) {
+    to.resize(from.size());
+    const std::size_t chunks = (from.size() + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
+    std::vector<NodeBounds> partial(chunks);
+    parallel_for_index(chunks, [&](std::size_t c) {
+        const std::size_t begin = c * kParallelTriangleChunk;
+        const std::size_t n = std::min(from.size() - begin, kParallelTriangleChunk);
+        std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(begin), n,
+                    to.begin() + static_cast<std::ptrdiff_t>(begin));
+        partial[c] = bounds_of(std::span(to).subspan(begin, n));
+    }, 1);
+    NodeBounds bounds;
+    for (const NodeBounds& b : partial) bounds.extend(b);
+    return bounds;
 }
 
 /// Partitions ranges of one triangle array in place; the recursion owns the array, and
@@ -51,14 +61,13 @@ public:
         const std::span<Triangle> tris = range(tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();
-        const float lo = bounds.centroids.lo[axis];
-        const float extent = bounds.centroids.hi[axis] - lo;
+        const float extent = bounds.centroids.hi[axis] - bounds.centroids.lo[axis];
         const std::size_t mid = tri_begin + count / 2;
         const bool isolate = options_.isolate_large_triangles && depth < options_.isolate_max_depth;
 
         if (depth >= options_.balanced_below_depth) return split_at(tri_begin, mid, tri_end, axis);
         if (options_.split == DacrtSplit::binned_sah && extent > 0) {
-            return split_binned_sah(tri_begin, tri_end, bounds, isolate, axis, lo, extent);
+            return split_binned_sah(tri_begin, tri_end, bounds, isolate);
         }
         if (isolate) {
             if (auto split = split_large(tri_begin, tri_end, bounds, count_large(tris, bounds))) {
@@ -83,93 +92,40 @@ private:
         return {mid, axis, bounds_of(range(tri_begin, mid)), bounds_of(range(mid, tri_end))};
     }
 
-    // "Large": spans over half the node's box on the box's longest axis.
-    struct LargeTest {
-        int axis;
-        float half;
-        bool operator()(const Triangle& t) const { return t.bounds.hi[axis] - t.bounds.lo[axis] > half; }
-    };
-    static LargeTest large_test(const NodeBounds& bounds) {
-        const int axis = bounds.box.longest_axis();
-        return {axis, 0.5f * bounds.box.extent()[axis]};
-    }
     static std::size_t count_large(std::span<const Triangle> tris, const NodeBounds& bounds) {
-        return static_cast<std::size_t>(std::count_if(tris.begin(), tris.end(), large_test(bounds)));
+        return static_cast<std::size_t>(std::count_if(tris.begin(), tris.end(), LargeTest(bounds)));
     }
 
     // Splits the large triangles off when they are few (at most 1/8); nothing otherwise.
     std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end,
                                      const NodeBounds& bounds, std::size_t large) {
         if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
-        const LargeTest is_large = large_test(bounds);
+        const LargeTest is_large(bounds);
         const std::span<Triangle> tris = range(tri_begin, tri_end);
-        std::stable_partition(tris.begin(), tris.end(), [&](const Triangle& t) { return !is_large(t); });
+        // A stable partition that buffers only the few large ones (std::stable_partition
+        // would allocate a buffer of the whole range).
+        std::vector<Triangle> large_ones;
+        large_ones.reserve(large);
+        auto small_end = tris.begin();
+        for (const Triangle& t : tris) {
+            if (is_large(t)) {
+                large_ones.push_back(t);
+            } else {
+                *small_end++ = t;
+            }
+        }
+        std::copy(large_ones.begin(), large_ones.end(), small_end);
         return split_at(tri_begin, tri_end - large, tri_end, is_large.axis);
     }
 
     // One pass bins the triangles (and counts the large ones); a second partitions them.
     Split split_binned_sah(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
-                           bool isolate, int axis, float lo, float extent) {
-        constexpr int kBins = 16;
-        struct Bin {
-            NodeBounds bounds;
-            std::size_t count = 0;
-        };
-        Bin bins[kBins];
-        const float scale = static_cast<float>(kBins) / extent;
-        const auto bin_of = [&](const Triangle& t) {
-            const int b = static_cast<int>((t.centroid2(axis) - lo) * scale);
-            return b < 0 ? 0 : (b >= kBins ? kBins - 1 : b);
-        };
-        const LargeTest is_large = large_test(bounds);
-        std::size_t large = 0;
+                           bool isolate) {
+        const BinGrid grid(bounds);
         const std::span<Triangle> tris = range(tri_begin, tri_end);
-        {
-            // The boxes in SSE registers (x86-64's baseline), with minps/maxps: the same
-            // a < b ? a : b as Aabb::extend. Two sets of bins, for even and odd triangles,
-            // halve the chains of read-modify-writes on a bin that neighbouring triangles
-            // (which tend to share one) would otherwise form.
-            struct SseBin {
-                __m128 box_lo, box_hi, centroid_lo, centroid_hi;
-            };
-            const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
-            SseBin sse[2][kBins];
-            std::size_t counts[2][kBins] = {};
-            for (auto& set : sse) {
-                for (SseBin& b : set) b = {inf, minus_inf, inf, minus_inf};
-            }
-            for (std::size_t i = 0; i < tris.size(); ++i) {
-                const Triangle& t = tris[i];
-                // Lanes x, y, z of the box; lane 3 (hi.x, the id) is ignored.
-                const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
-                const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
-                const __m128 centroid2 = _mm_add_ps(box_lo, box_hi);
-                const int b = bin_of(t);
-                SseBin& bin = sse[i & 1][b];
-                ++counts[i & 1][b];
-                bin.box_lo = _mm_min_ps(bin.box_lo, box_lo);
-                bin.box_hi = _mm_max_ps(bin.box_hi, box_hi);
-                bin.centroid_lo = _mm_min_ps(bin.centroid_lo, centroid2);
-                bin.centroid_hi = _mm_max_ps(bin.centroid_hi, centroid2);
-                large += is_large(t) ? 1 : 0;
-            }
-            const auto to_vec3 = [](__m128 v) {
-                alignas(16) float f[4];
-                _mm_store_ps(f, v);
-                return Vec3{f[0], f[1], f[2]};
-            };
-            for (int b = 0; b < kBins; ++b) {
-                bins[b].count = counts[0][b] + counts[1][b];
-                const SseBin& even = sse[0][b];
-                const SseBin& odd = sse[1][b];
-                bins[b].bounds.box = {to_vec3(_mm_min_ps(even.box_lo, odd.box_lo)),
-                                      to_vec3(_mm_max_ps(even.box_hi, odd.box_hi))};
-                bins[b].bounds.centroids = {to_vec3(_mm_min_ps(even.centroid_lo, odd.centroid_lo)),
-                                            to_vec3(_mm_max_ps(even.centroid_hi, odd.centroid_hi))};
-            }
-        }
+        const NodeBins bins = bin_triangles(tris, bounds);
         if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, bounds, large)) return *split;
+            if (auto split = split_large(tri_begin, tri_end, bounds, bins.large)) return *split;
         }
 
         // Sweep: cost of cutting before bin s = half-area x count on each side.
@@ -177,21 +133,21 @@ private:
             const Vec3 e = b.extent();
             return e.x * e.y + e.y * e.z + e.z * e.x;
         };
-        float right_cost[kBins] = {};
+        float right_cost[kSplitBins] = {};
         Aabb right;
         std::size_t right_count = 0;
-        for (int s = kBins - 1; s > 0; --s) {
-            right.extend(bins[s].bounds.box);
-            right_count += bins[s].count;
+        for (int s = kSplitBins - 1; s > 0; --s) {
+            right.extend(bins.bounds[s].box);
+            right_count += bins.count[s];
             right_cost[s] = right_count ? half_area(right) * static_cast<float>(right_count) : 0;
         }
         Aabb left;
         std::size_t left_count = 0, best_left_count = 0;
         int best = 0;
         float best_cost = kInfinity;
-        for (int s = 1; s < kBins; ++s) {
-            left.extend(bins[s - 1].bounds.box);
-            left_count += bins[s - 1].count;
+        for (int s = 1; s < kSplitBins; ++s) {
+            left.extend(bins.bounds[s - 1].box);
+            left_count += bins.count[s - 1];
             if (left_count == 0 || left_count == tris.size()) continue;
             const float cost = half_area(left) * static_cast<float>(left_count) + right_cost[s];
             if (cost < best_cost) {
@@ -200,14 +156,13 @@ private:
                 best_left_count = left_count;
             }
         }
-        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, axis);
+        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, grid.axis);
 
-        std::partition(tris.begin(), tris.end(), [&](const Triangle& t) { return bin_of(t) < best; });
-        Split split{tri_begin + best_left_count, axis, {}, {}};
-        for (int b = 0; b < kBins; ++b) {
+        std::partition(tris.begin(), tris.end(), [&](const Triangle& t) { return grid.bin_of(t) < best; });
+        Split split{tri_begin + best_left_count, grid.axis, {}, {}};
+        for (int b = 0; b < kSplitBins; ++b) {
             NodeBounds& side = b < best ? split.left : split.right;
-            side.box.extend(bins[b].bounds.box);
-            side.centroids.extend(bins[b].bounds.centroids);
+            side.extend(bins.bounds[b]);
         }
         return split;
     }

@@ -1,0 +1,162 @@
+#pragma once
+// Binning a node's triangles by centroid, for the binned surface-area split (dacrt_split.h):
+// the grid of a node's bins, the bins, and the accumulator that fills them. Bins hold
+// boxes and counts only, so binning is exact in any order: a large node bins its chunks
+// in parallel and merges them, with the same result as one pass.
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <immintrin.h>
+
+#include "glint/aabb.h"
+#include "glint/ray.h"
+#include "glint/triangle.h"
+#include "task_sync.h"
+
+namespace glint {
+
+/// What a node knows of its triangles: their union box and the box of their centroids
+/// (centroids scaled by 2, as Triangle::centroid2 gives them).
+struct NodeBounds {
+    Aabb box;
+    Aabb centroids;
+
+    void extend(const NodeBounds& b) {
+        box.extend(b.box);
+        centroids.extend(b.centroids);
+    }
+};
+
+/// "Large": spans over half the node's box on the box's longest axis.
+struct LargeTest {
+    int axis;
+    float half;
+
+    explicit LargeTest(const NodeBounds& bounds)
+        : axis(bounds.box.longest_axis()), half(0.5f * bounds.box.extent()[axis]) {}
+    bool operator()(const Triangle& t) const { return t.bounds.hi[axis] - t.bounds.lo[axis] > half; }
+};
+
+inline constexpr int kSplitBins = 16;
+
+/// The bins of a node: kSplitBins equal slices of its centroid box's longest axis.
+struct BinGrid {
+    int axis;
+    float lo, scale;
+
+    /// Only for bounds whose centroid extent on that axis is positive.
+    explicit BinGrid(const NodeBounds& bounds)
+        : axis(bounds.centroids.longest_axis()),
+          lo(bounds.centroids.lo[axis]),
+          scale(static_cast<float>(kSplitBins) / (bounds.centroids.hi[axis] - lo)) {}
+
+    int bin_of(const Triangle& t) const {
+        const int b = static_cast<int>((t.centroid2(axis) - lo) * scale);
+        return b < 0 ? 0 : (b >= kSplitBins ? kSplitBins - 1 : b);
+    }
+};
+
+/// A node's triangles binned on its grid, and how many are large (LargeTest).
+struct NodeBins {
+    NodeBounds bounds[kSplitBins];
+    std::size_t count[kSplitBins] = {};
+    std::size_t large = 0;
+
+    void merge(const NodeBins& other) {
+        for (int b = 0; b < kSplitBins; ++b) {
+            bounds[b].extend(other.bounds[b]);
+            count[b] += other.count[b];
+        }
+        large += other.large;
+    }
+};
+
+/// Fills the bins of one node, one triangle at a time. The boxes live in SSE registers
+/// (x86-64's baseline), extended with minps/maxps, the same a < b ? a : b as Aabb::extend.
+/// Neighbouring triangles tend to share a bin, and each one's read-modify-write of that bin
+/// would wait for the last; four sets of bins, taken in turn, make those chains shorter.
+class BinAccumulator {
+public:
+    explicit BinAccumulator(const NodeBounds& bounds) : grid_(bounds), is_large_(bounds) {
+        const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
+        for (auto& set : sets_) {
+            for (SseBin& b : set) b = {inf, minus_inf, inf, minus_inf};
+        }
+    }
+
+    void add(const Triangle& t) {
+        // Lanes x, y, z of the box; lane 3 (hi.x, or the id) is ignored.
+        const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
+        const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
+        const __m128 centroid2 = _mm_add_ps(box_lo, box_hi);
+        const int b = grid_.bin_of(t);
+        const std::size_t set = added_++ % kSets;
+        SseBin& bin = sets_[set][b];
+        ++counts_[set][b];
+        bin.box_lo = _mm_min_ps(bin.box_lo, box_lo);
+        bin.box_hi = _mm_max_ps(bin.box_hi, box_hi);
+        bin.centroid_lo = _mm_min_ps(bin.centroid_lo, centroid2);
+        bin.centroid_hi = _mm_max_ps(bin.centroid_hi, centroid2);
+        large_ += is_large_(t) ? 1 : 0;
+    }
+
+    NodeBins finish() const {
+        NodeBins bins;
+        bins.large = large_;
+        for (int b = 0; b < kSplitBins; ++b) {
+            SseBin merged = sets_[0][b];
+            bins.count[b] = counts_[0][b];
+            for (std::size_t set = 1; set < kSets; ++set) {
+                const SseBin& other = sets_[set][b];
+                bins.count[b] += counts_[set][b];
+                merged = {_mm_min_ps(merged.box_lo, other.box_lo), _mm_max_ps(merged.box_hi, other.box_hi),
+                          _mm_min_ps(merged.centroid_lo, other.centroid_lo),
+                          _mm_max_ps(merged.centroid_hi, other.centroid_hi)};
+            }
+            bins.bounds[b] = {{to_vec3(merged.box_lo), to_vec3(merged.box_hi)},
+                              {to_vec3(merged.centroid_lo), to_vec3(merged.centroid_hi)}};
+        }
+        return bins;
+    }
+
+private:
+    static constexpr std::size_t kSets = 4;
+    struct SseBin {
+        __m128 box_lo, box_hi, centroid_lo, centroid_hi;
+    };
+    static Vec3 to_vec3(__m128 v) {
+        alignas(16) float f[4];
+        _mm_store_ps(f, v);
+        return {f[0], f[1], f[2]};
+    }
+
+    BinGrid grid_;
+    LargeTest is_large_;
+    SseBin sets_[kSets][kSplitBins];
+    std::size_t counts_[kSets][kSplitBins] = {};
+    std::size_t added_ = 0, large_ = 0;
+};
+
+/// Triangles per chunk when a large node is binned, or the root's bounds found, in
+/// parallel: a fixed size, so the chunks (and the merge order) never depend on the threads.
+inline constexpr std::size_t kParallelTriangleChunk = std::size_t{1} << 15;
+
+/// The bins of `tris` on the grid of `bounds`, in parallel chunks when there are many.
+inline NodeBins bin_triangles(std::span<const Triangle> tris, const NodeBounds& bounds) {
+    const std::size_t chunks = (tris.size() + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
+    const auto bin_chunk = [&](std::size_t c) {
+        BinAccumulator bins(bounds);
+        const std::size_t end = std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
+        for (std::size_t i = c * kParallelTriangleChunk; i < end; ++i) bins.add(tris[i]);
+        return bins.finish();
+    };
+    if (chunks <= 1) return bin_chunk(0);
+    std::vector<NodeBins> partial(chunks);
+    parallel_for_index(chunks, [&](std::size_t c) { partial[c] = bin_chunk(c); }, 1);
+    for (std::size_t c = 1; c < chunks; ++c) partial[0].merge(partial[c]);
+    return partial[0];
+}
+
+}  // namespace glint
