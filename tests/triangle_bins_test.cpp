@@ -45,7 +45,7 @@ TEST(TriangleBins, ParallelChunksGiveTheBinsOfOnePass) {
         const NodeBins expected = serial.finish();
         for (int threads : {1, 2, 5}) {
             NodeBins actual;
-            tbb::task_arena(threads).execute([&] { actual = bin_triangles(tris, bounds); });
+            tbb::task_arena(threads).execute([&] { actual = bin_triangles(tris, bounds).total; });
             const std::string where = std::to_string(count) + " triangles, " + std::to_string(threads) + " threads";
             EXPECT_EQ(actual.large, expected.large) << where;
             std::size_t total = 0;

@@ -146,6 +146,7 @@ struct DacrtWorkspace::Buffers {
     std::size_t key_capacity = 0;
     simd::RayStreamStorage records;
     std::vector<Triangle> triangles;
+    std::vector<Triangle> triangle_scratch;  // the splitter's, as large as triangles
     TaskScratchPool scratch;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
@@ -172,7 +173,7 @@ public:
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
           triangles_(buffers.triangles),
-          splitter_(buffers.triangles, options),
+          splitter_(buffers.triangles, buffers.triangle_scratch, options),
           pool_(buffers.scratch) {}
 
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
@@ -323,6 +324,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
     }
     const NodeBounds root_bounds = copy_with_bounds(scene.triangles, buffers.triangles);
+    buffers.triangle_scratch.resize(buffers.triangles.size());
 
     buffers.scratch.reset_stats();
     ParallelDacrt tracer(scene, options, keys, buffers);

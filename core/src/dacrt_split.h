@@ -43,11 +43,13 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 }
 
 /// Partitions ranges of one triangle array in place; the recursion owns the array, and
-/// concurrent tasks split disjoint ranges.
+/// concurrent tasks split disjoint ranges. `scratch` is an array of the same size, whose
+/// range of a node is free while the node splits.
 class TriangleSplitter {
 public:
-    TriangleSplitter(std::vector<Triangle>& triangles, const DacrtOptions& options)
-        : triangles_(triangles), options_(options) {}
+    TriangleSplitter(std::vector<Triangle>& triangles, std::vector<Triangle>& scratch,
+                     const DacrtOptions& options)
+        : triangles_(triangles), scratch_(scratch), options_(options) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
@@ -102,19 +104,10 @@ private:
         if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
         const LargeTest is_large(bounds);
         const std::span<Triangle> tris = range(tri_begin, tri_end);
-        // A stable partition that buffers only the few large ones (std::stable_partition
-        // would allocate a buffer of the whole range).
-        std::vector<Triangle> large_ones;
-        large_ones.reserve(large);
-        auto small_end = tris.begin();
-        for (const Triangle& t : tris) {
-            if (is_large(t)) {
-                large_ones.push_back(t);
-            } else {
-                *small_end++ = t;
-            }
-        }
-        std::copy(large_ones.begin(), large_ones.end(), small_end);
+        Triangle* const out = scratch_.data() + tri_begin;
+        place_triangles(tris, 0, tris.size(), [&](const Triangle& t) { return !is_large(t); }, out, 0,
+                        tris.size() - large);
+        std::copy_n(out, tris.size(), tris.begin());
         return split_at(tri_begin, tri_end - large, tri_end, is_large.axis);
     }
 
@@ -123,7 +116,8 @@ private:
                            bool isolate) {
         const BinGrid grid(bounds);
         const std::span<Triangle> tris = range(tri_begin, tri_end);
-        const NodeBins bins = bin_triangles(tris, bounds);
+        const ChunkedBins chunked = bin_triangles(tris, bounds);
+        const NodeBins& bins = chunked.total;
         if (isolate) {
             if (auto split = split_large(tri_begin, tri_end, bounds, bins.large)) return *split;
         }
@@ -158,7 +152,7 @@ private:
         }
         if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, grid.axis);
 
-        std::partition(tris.begin(), tris.end(), [&](const Triangle& t) { return grid.bin_of(t) < best; });
+        partition_by_bin(tri_begin, tri_end, grid, best, best_left_count, chunked);
         Split split{tri_begin + best_left_count, grid.axis, {}, {}};
         for (int b = 0; b < kSplitBins; ++b) {
             NodeBounds& side = b < best ? split.left : split.right;
@@ -167,7 +161,64 @@ private:
         return split;
     }
 
+    // Writes tris[begin, end) to `out`, those that go left from index `left` on and the
+    // others from index `right` on, each side in its order, with no branch per triangle
+    // (std::partition mispredicts about every other one). The splits partition through the
+    // node's range of the scratch array, then copy it back.
+    template <typename GoesLeft>
+    static void place_triangles(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
+                                GoesLeft goes_left, Triangle* out, std::size_t left, std::size_t right) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const bool to_left = goes_left(tris[i]);
+            out[to_left ? left : right] = tris[i];
+            left += to_left ? 1 : 0;
+            right += to_left ? 0 : 1;
+        }
+    }
+
+    // Moves the triangles of bins below `best` (left_count of them) to the front and the
+    // others behind them, each side in its order. A node of several chunks places them in
+    // parallel, each from its own counts.
+    void partition_by_bin(std::size_t tri_begin, std::size_t tri_end, const BinGrid& grid,
+                          int best, std::size_t left_count, const ChunkedBins& bins) {
+        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        Triangle* const out = scratch_.data() + tri_begin;
+        const auto goes_left = [&](const Triangle& t) { return grid.bin_of(t) < best; };
+        const auto place = [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
+            place_triangles(tris, begin, end, goes_left, out, left, right);
+        };
+        if (bins.chunks.empty()) {
+            place(0, tris.size(), 0, left_count);
+            std::copy_n(out, tris.size(), tris.begin());
+            return;
+        }
+        const std::size_t chunks = bins.chunks.size();
+        std::vector<std::size_t> left_before(chunks), right_before(chunks);
+        for (std::size_t c = 0, left = 0, right = 0; c < chunks; ++c) {
+            left_before[c] = left;
+            right_before[c] = right;
+            std::size_t chunk_left = 0, chunk_all = 0;
+            for (int b = 0; b < kSplitBins; ++b) {
+                chunk_left += b < best ? bins.chunks[c].count[b] : 0;
+                chunk_all += bins.chunks[c].count[b];
+            }
+            left += chunk_left;
+            right += chunk_all - chunk_left;
+        }
+        const auto chunk_end = [&](std::size_t c) {
+            return std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
+        };
+        parallel_for_index(chunks, [&](std::size_t c) {
+            place(c * kParallelTriangleChunk, chunk_end(c), left_before[c], left_count + right_before[c]);
+        }, 1);
+        parallel_for_index(chunks, [&](std::size_t c) {
+            const std::size_t begin = c * kParallelTriangleChunk;
+            std::copy_n(out + begin, chunk_end(c) - begin, tris.begin() + static_cast<std::ptrdiff_t>(begin));
+        }, 1);
+    }
+
     std::vector<Triangle>& triangles_;
+    std::vector<Triangle>& scratch_;
     const DacrtOptions& options_;
 };
 

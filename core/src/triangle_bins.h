@@ -143,20 +143,36 @@ private:
 /// parallel: a fixed size, so the chunks (and the merge order) never depend on the threads.
 inline constexpr std::size_t kParallelTriangleChunk = std::size_t{1} << 15;
 
+inline std::size_t triangle_chunks(std::size_t n) {
+    return (n + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
+}
+
+/// A node's bins, and when it was binned in several chunks each chunk's own (a parallel
+/// partition places each chunk's triangles from its counts).
+struct ChunkedBins {
+    NodeBins total;
+    std::vector<NodeBins> chunks;  // empty for a node of one chunk
+};
+
 /// The bins of `tris` on the grid of `bounds`, in parallel chunks when there are many.
-inline NodeBins bin_triangles(std::span<const Triangle> tris, const NodeBounds& bounds) {
-    const std::size_t chunks = (tris.size() + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
+inline ChunkedBins bin_triangles(std::span<const Triangle> tris, const NodeBounds& bounds) {
+    const std::size_t chunks = triangle_chunks(tris.size());
     const auto bin_chunk = [&](std::size_t c) {
         BinAccumulator bins(bounds);
         const std::size_t end = std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
         for (std::size_t i = c * kParallelTriangleChunk; i < end; ++i) bins.add(tris[i]);
         return bins.finish();
     };
-    if (chunks <= 1) return bin_chunk(0);
-    std::vector<NodeBins> partial(chunks);
-    parallel_for_index(chunks, [&](std::size_t c) { partial[c] = bin_chunk(c); }, 1);
-    for (std::size_t c = 1; c < chunks; ++c) partial[0].merge(partial[c]);
-    return partial[0];
+    ChunkedBins result;
+    if (chunks <= 1) {
+        result.total = bin_chunk(0);
+        return result;
+    }
+    result.chunks.resize(chunks);
+    parallel_for_index(chunks, [&](std::size_t c) { result.chunks[c] = bin_chunk(c); }, 1);
+    result.total = result.chunks[0];
+    for (std::size_t c = 1; c < chunks; ++c) result.total.merge(result.chunks[c]);
+    return result;
 }
 
 }  // namespace glint
