@@ -8,10 +8,26 @@
 // after the vector type, inside the target region of its ISA.
 
 #include <bit>
+#include <cstddef>
 
 #include "kernels.h"
 
 namespace glint::simd {
+
+/// How many triangles ahead the leaf asks for a triangle's data: a leaf's triangles are
+/// contiguous, but their FullTriangle records (found by id) are scattered, and waiting for
+/// them was half the leaf's time on the full dragon (4, 8 and 16 ahead measured; 8 was
+/// 6-10% faster there, and no slower where the triangles fit in cache).
+inline constexpr std::size_t kLeafPrefetchAhead = 8;
+
+/// The bytes the leaf reads of a triangle: v0 at the start to ng's end, 72 of its 132
+/// bytes, in two or three cache lines.
+inline void prefetch_for_leaf(const FullTriangle& tri) {
+    const char* p = reinterpret_cast<const char*>(&tri);
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 36);
+    __builtin_prefetch(p + offsetof(FullTriangle, ng) + sizeof(Vec3) - 1);
+}
 
 template <typename V>
 void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
@@ -26,7 +42,9 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
         const V dx = load(RayField::dx), dy = load(RayField::dy), dz = load(RayField::dz);
         const V near = load(RayField::tnear);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
-        for (const Triangle& triangle : triangles) {
+        for (std::size_t k = 0; k < triangles.size(); ++k) {
+            const Triangle& triangle = triangles[k];
+            if (k + kLeafPrefetchAhead < triangles.size()) prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
             const FullTriangle& tri = full[triangle.id];
             // s = o - v0; c = s x d
             const V sx = ox - V::broadcast(tri.v0.x), sy = oy - V::broadcast(tri.v0.y),
