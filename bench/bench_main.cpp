@@ -49,7 +49,7 @@ void BM_SerialReference(benchmark::State& state, std::string scene_name, RayKind
 }
 
 // Task-parallel DACRT at a thread limit: flatten + trace per iteration.
-void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
+void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, DacrtOptions options) {
     const BenchScene& s = bench_scene(scene_name);
     const std::vector<Ray>& rays = s.rays(kind);
     std::vector<Hit> hits(rays.size()), reference(rays.size());
@@ -65,7 +65,7 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind) {
     const auto frame = [&] {
         arena.execute([&] {
             flatten(s.scene, flat);
-            trace_dacrt(flat, rays, hits, {}, workspace);
+            trace_dacrt(flat, rays, hits, options, workspace);
         });
     };
     // Untimed warm-up frames: first-touch page faults, the workspace's pools reaching their
@@ -222,8 +222,18 @@ void register_all() {
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("dacrt/") + scene + "/" + to_string(kind);
-            benchmark::RegisterBenchmark(name.c_str(), BM_Dacrt, std::string(scene), kind)
+            benchmark::RegisterBenchmark(name.c_str(), BM_Dacrt, std::string(scene), kind, DacrtOptions{})
                 ->DenseRange(1, 2 * cores)
+                ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(0.5);
+            // The same at all cores with the thesis's leaf rule alone (no leaves by cost).
+            DacrtOptions thesis_leaves;
+            thesis_leaves.leaf_cost_ratio = 0;
+            benchmark::RegisterBenchmark(("dacrt-thesis-leaves/" + std::string(scene) + "/" + to_string(kind)).c_str(),
+                                         BM_Dacrt, std::string(scene), kind, thesis_leaves)
+                ->Arg(cores)
                 ->ArgName("threads")
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime()

@@ -28,7 +28,7 @@ inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
 /// of a frame that would otherwise run on one thread while the others wait.
 inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to) {
     to.resize(from.size());
-    const std::size_t chunks = (from.size() + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
+    const std::size_t chunks = triangle_chunks(from.size());
     std::vector<NodeBounds> partial(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {
         const std::size_t begin = c * kParallelTriangleChunk;

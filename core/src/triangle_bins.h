@@ -4,6 +4,7 @@
 // boxes and counts only, so binning is exact in any order: a large node bins its chunks
 // in parallel and merges them, with the same result as one pass.
 
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>

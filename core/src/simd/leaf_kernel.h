@@ -20,12 +20,12 @@ namespace glint::simd {
 /// 6-10% faster there, and no slower where the triangles fit in cache).
 inline constexpr std::size_t kLeafPrefetchAhead = 8;
 
-/// The bytes the leaf reads of a triangle: v0 at the start to ng's end, 72 of its 132
-/// bytes, in two or three cache lines.
+/// The bytes the leaf reads of a triangle, from v0 at its start to the end of ng: two or
+/// three cache lines.
 inline void prefetch_for_leaf(const FullTriangle& tri) {
     const char* p = reinterpret_cast<const char*>(&tri);
     __builtin_prefetch(p);
-    __builtin_prefetch(p + 36);
+    __builtin_prefetch(p + offsetof(FullTriangle, e1));
     __builtin_prefetch(p + offsetof(FullTriangle, ng) + sizeof(Vec3) - 1);
 }
 
@@ -44,7 +44,9 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
         for (std::size_t k = 0; k < triangles.size(); ++k) {
             const Triangle& triangle = triangles[k];
-            if (k + kLeafPrefetchAhead < triangles.size()) prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
+            if (k + kLeafPrefetchAhead < triangles.size()) {
+                prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
+            }
             const FullTriangle& tri = full[triangle.id];
             // s = o - v0; c = s x d
             const V sx = ox - V::broadcast(tri.v0.x), sy = oy - V::broadcast(tri.v0.y),
