@@ -145,8 +145,7 @@ struct DacrtWorkspace::Buffers {
     std::unique_ptr<std::atomic<std::uint64_t>[]> keys;  // atomics cannot live in a vector that grows
     std::size_t key_capacity = 0;
     simd::RayStreamStorage records;
-    std::vector<Triangle> triangles;
-    std::vector<Triangle> triangle_scratch;  // the splitter's, as large as triangles
+    std::vector<Triangle> triangles[2];  // the splitter's two arrays (dacrt_split.h)
     TaskScratchPool scratch;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
@@ -172,14 +171,14 @@ public:
           kernels_(simd::kernels(resolve_isa(options.isa))),
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
-          triangles_(buffers.triangles),
-          splitter_(buffers.triangles, buffers.triangle_scratch, options),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options),
           pool_(buffers.scratch) {}
 
+    /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
     /// task until it returns. `may_spawn`: whether the caller's stream may be discarded,
     /// true only when every node above that shares it has spawned (see below).
-    void recurse(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
+    void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  simd::RayStream rays, const std::array<std::size_t, 3>& positive,
                  std::size_t depth, TaskScratch& scratch, bool may_spawn) {
         DacrtStats& stats = scratch.stats;
@@ -188,11 +187,11 @@ public:
         if (rays.size == 0 || tri_count == 0) return;
         if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles ||
             cheaper_as_leaf(rays.size, tri_count)) {
-            leaf(tri_begin, tri_end, rays, scratch);
+            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch);
             return;
         }
 
-        const TriangleSplitter::Split split = splitter_.choose(tri_begin, tri_end, bounds, depth);
+        const TriangleSplitter::Split split = splitter_.choose(tri_begin, tri_end, array, bounds, depth);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 
@@ -217,11 +216,11 @@ public:
             // tail), and nothing below may discard them.
             const simd::RayStream dropped = scratch.dropped.view(rays.size);
             const simd::FilterResult near = kernels_.partition(rays, near_box, box_margin(near_box), dropped);
-            recurse(near_begin, near_end, near_bounds, rays.first(near.count), near.positive,
-                    depth + 1, scratch, false);
+            recurse(near_begin, near_end, split.array, near_bounds, rays.first(near.count),
+                    near.positive, depth + 1, scratch, false);
             const simd::FilterResult far = kernels_.partition(rays, far_box, box_margin(far_box), dropped);
-            recurse(far_begin, far_end, far_bounds, rays.first(far.count), far.positive,
-                    depth + 1, scratch, false);
+            recurse(far_begin, far_end, split.array, far_bounds, rays.first(far.count),
+                    far.positive, depth + 1, scratch, false);
             return;
         }
         // Parallel: one pass filters for both children; the far child traces its own copy
@@ -233,12 +232,14 @@ public:
             rays, near_box, box_margin(near_box), far_box, box_margin(far_box), far_rays);
         fork_join(
             [&] {
-                recurse(near_begin, near_end, near_bounds, rays.first(filtered.near.count),
-                        filtered.near.positive, depth + 1, scratch, true);
+                recurse(near_begin, near_end, split.array, near_bounds,
+                        rays.first(filtered.near.count), filtered.near.positive, depth + 1,
+                        scratch, true);
             },
             [&] {
-                recurse(far_begin, far_end, far_bounds, far_rays.first(filtered.far.count),
-                        filtered.far.positive, depth + 1, far_scratch, true);
+                recurse(far_begin, far_end, split.array, far_bounds,
+                        far_rays.first(filtered.far.count), filtered.far.positive, depth + 1,
+                        far_scratch, true);
             });
         pool_.release(far_scratch);
     }
@@ -251,14 +252,9 @@ private:
                16 * rays <= options_.leaf_cost_ratio * isa_lanes_ * log2_triangles;
     }
 
-    std::span<Triangle> range(std::size_t begin, std::size_t end) {
-        return std::span(triangles_).subspan(begin, end - begin);
-    }
-
-    void leaf(std::size_t tri_begin, std::size_t tri_end, simd::RayStream rays,
-              TaskScratch& scratch) {
+    void leaf(std::span<const Triangle> triangles, simd::RayStream rays, TaskScratch& scratch) {
         ++scratch.stats.leaves;
-        scratch.stats.pair_tests += rays.size * (tri_end - tri_begin);
+        scratch.stats.pair_tests += rays.size * triangles.size();
         // The kernel starts from the record's bound, not the shared key: a candidate it keeps
         // at t == tfar with a larger id than the key's is then rejected by the atomic min, so
         // only rays that found a candidate touch their key.
@@ -266,7 +262,7 @@ private:
         float* const tfar = rays.fields[simd::tfar];
         std::copy_n(tfar, rays.size, best.t);
         std::fill_n(best.prim, rays.size, std::bit_cast<float>(kMissPrim));
-        kernels_.leaf(rays, range(tri_begin, tri_end), scene_.full.data(), best);
+        kernels_.leaf(rays, triangles, scene_.full.data(), best);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;
@@ -286,7 +282,6 @@ private:
     const simd::Kernels kernels_;
     const std::size_t isa_lanes_;
     std::span<std::atomic<std::uint64_t>> keys_;
-    std::vector<Triangle>& triangles_;
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
 };
@@ -323,13 +318,13 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         const float* d = records.fields[simd::dx + axis];
         for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
     }
-    const NodeBounds root_bounds = copy_with_bounds(scene.triangles, buffers.triangles);
-    buffers.triangle_scratch.resize(buffers.triangles.size());
+    const NodeBounds root_bounds = copy_with_bounds(scene.triangles, buffers.triangles[0]);
+    buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
     ParallelDacrt tracer(scene, options, keys, buffers);
-    tracer.recurse(0, buffers.triangles.size(), root_bounds, records, positive,
-                   0, buffers.scratch.root(), true);
+    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, positive, 0,
+                   buffers.scratch.root(), true);
 
     // Reproduce t, u, v of each winner with the same kernel.
     parallel_for_index(rays.size(), [&](std::size_t i) {

@@ -42,56 +42,62 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
     return bounds;
 }
 
-/// Partitions ranges of one triangle array in place; the recursion owns the array, and
-/// concurrent tasks split disjoint ranges. `scratch` is an array of the same size, whose
-/// range of a node is free while the node splits.
+/// Splits ranges of two triangle arrays of the same size. A node's triangles are the range
+/// [begin, end) of one of them (`array`, 0 or 1); a split that moves them writes its
+/// children's into the same range of the other array, which is free there, so that nothing
+/// is copied back; a split in place leaves them where they are. The recursion owns the
+/// arrays, and concurrent tasks split disjoint ranges.
 class TriangleSplitter {
 public:
-    TriangleSplitter(std::vector<Triangle>& triangles, std::vector<Triangle>& scratch,
+    TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
                      const DacrtOptions& options)
-        : triangles_(triangles), scratch_(scratch), options_(options) {}
+        : arrays_{&first, &second}, options_(options) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
         int axis;         // the axis that orders the children for near-first traversal
         NodeBounds left, right;
+        int array;        // the array that holds the children's triangles
     };
 
-    // Partitions the node's triangles in place and says where the halves meet.
-    Split choose(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
+    /// A node's triangles.
+    std::span<Triangle> range(int array, std::size_t begin, std::size_t end) {
+        return std::span(*arrays_[array]).subspan(begin, end - begin);
+    }
+
+    // Partitions the node's triangles and says where the halves meet.
+    Split choose(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  std::size_t depth) {
-        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();
         const float extent = bounds.centroids.hi[axis] - bounds.centroids.lo[axis];
         const std::size_t mid = tri_begin + count / 2;
         const bool isolate = options_.isolate_large_triangles && depth < options_.isolate_max_depth;
 
-        if (depth >= options_.balanced_below_depth) return split_at(tri_begin, mid, tri_end, axis);
+        if (depth >= options_.balanced_below_depth) return split_at(tri_begin, mid, tri_end, array, axis);
         if (options_.split == DacrtSplit::binned_sah && extent > 0) {
-            return split_binned_sah(tri_begin, tri_end, bounds, isolate);
+            return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
         }
         if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, bounds, count_large(tris, bounds))) {
+            if (auto split = split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
                 return *split;
             }
         }
-        if (!(extent > 0)) return split_at(tri_begin, mid, tri_end, axis);  // any split is as good
+        if (!(extent > 0)) return split_at(tri_begin, mid, tri_end, array, axis);  // any split is as good
         std::nth_element(tris.begin(), tris.begin() + static_cast<std::ptrdiff_t>(count / 2),
                          tris.end(), [axis](const Triangle& a, const Triangle& b) {
                              return a.centroid2(axis) < b.centroid2(axis);
                          });
-        return split_at(tri_begin, mid, tri_end, axis);
+        return split_at(tri_begin, mid, tri_end, array, axis);
     }
 
 private:
-    std::span<Triangle> range(std::size_t begin, std::size_t end) {
-        return std::span(triangles_).subspan(begin, end - begin);
-    }
-
-    // A split at `mid` of triangles already in place; the children's bounds by a pass each.
-    Split split_at(std::size_t tri_begin, std::size_t mid, std::size_t tri_end, int axis) {
-        return {mid, axis, bounds_of(range(tri_begin, mid)), bounds_of(range(mid, tri_end))};
+    // A split at `mid` of triangles already in place in `array`; the children's bounds by a
+    // pass each.
+    Split split_at(std::size_t tri_begin, std::size_t mid, std::size_t tri_end, int array, int axis) {
+        return {mid, axis, bounds_of(range(array, tri_begin, mid)),
+                bounds_of(range(array, mid, tri_end)), array};
     }
 
     static std::size_t count_large(std::span<const Triangle> tris, const NodeBounds& bounds) {
@@ -99,27 +105,25 @@ private:
     }
 
     // Splits the large triangles off when they are few (at most 1/8); nothing otherwise.
-    std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end,
+    std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end, int array,
                                      const NodeBounds& bounds, std::size_t large) {
         if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
         const LargeTest is_large(bounds);
-        const std::span<Triangle> tris = range(tri_begin, tri_end);
-        Triangle* const out = scratch_.data() + tri_begin;
-        place_triangles(tris, 0, tris.size(), [&](const Triangle& t) { return !is_large(t); }, out, 0,
-                        tris.size() - large);
-        std::copy_n(out, tris.size(), tris.begin());
-        return split_at(tri_begin, tri_end - large, tri_end, is_large.axis);
+        place_triangles(range(array, tri_begin, tri_end), 0, tri_end - tri_begin,
+                        [&](const Triangle& t) { return !is_large(t); },
+                        range(1 - array, tri_begin, tri_end).data(), 0, tri_end - tri_begin - large);
+        return split_at(tri_begin, tri_end - large, tri_end, 1 - array, is_large.axis);
     }
 
     // One pass bins the triangles (and counts the large ones); a second partitions them.
-    Split split_binned_sah(std::size_t tri_begin, std::size_t tri_end, const NodeBounds& bounds,
-                           bool isolate) {
+    Split split_binned_sah(std::size_t tri_begin, std::size_t tri_end, int array,
+                           const NodeBounds& bounds, bool isolate) {
         const BinGrid grid(bounds);
-        const std::span<Triangle> tris = range(tri_begin, tri_end);
+        const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const ChunkedBins chunked = bin_triangles(tris, bounds);
         const NodeBins& bins = chunked.total;
         if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, bounds, bins.large)) return *split;
+            if (auto split = split_large(tri_begin, tri_end, array, bounds, bins.large)) return *split;
         }
 
         // Sweep: cost of cutting before bin s = half-area x count on each side.
@@ -150,10 +154,11 @@ private:
                 best_left_count = left_count;
             }
         }
-        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, grid.axis);
+        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, array, grid.axis);
 
-        partition_by_bin(tri_begin, tri_end, grid, best, best_left_count, chunked);
-        Split split{tri_begin + best_left_count, grid.axis, {}, {}};
+        partition_by_bin(tris, range(1 - array, tri_begin, tri_end).data(), grid, best,
+                         best_left_count, chunked);
+        Split split{tri_begin + best_left_count, grid.axis, {}, {}, 1 - array};
         for (int b = 0; b < kSplitBins; ++b) {
             NodeBounds& side = b < best ? split.left : split.right;
             side.extend(bins.bounds[b]);
@@ -163,8 +168,7 @@ private:
 
     // Writes tris[begin, end) to `out`, those that go left from index `left` on and the
     // others from index `right` on, each side in its order, with no branch per triangle
-    // (std::partition mispredicts about every other one). The splits partition through the
-    // node's range of the scratch array, then copy it back.
+    // (std::partition mispredicts about every other one).
     template <typename GoesLeft>
     static void place_triangles(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
                                 GoesLeft goes_left, Triangle* out, std::size_t left, std::size_t right) {
@@ -176,20 +180,17 @@ private:
         }
     }
 
-    // Moves the triangles of bins below `best` (left_count of them) to the front and the
+    // Writes `tris` to `out`: those of bins below `best` (left_count of them) first and the
     // others behind them, each side in its order. A node of several chunks places them in
     // parallel, each from its own counts.
-    void partition_by_bin(std::size_t tri_begin, std::size_t tri_end, const BinGrid& grid,
-                          int best, std::size_t left_count, const ChunkedBins& bins) {
-        const std::span<Triangle> tris = range(tri_begin, tri_end);
-        Triangle* const out = scratch_.data() + tri_begin;
+    static void partition_by_bin(std::span<const Triangle> tris, Triangle* out, const BinGrid& grid,
+                                 int best, std::size_t left_count, const ChunkedBins& bins) {
         const auto goes_left = [&](const Triangle& t) { return grid.bin_of(t) < best; };
         const auto place = [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
             place_triangles(tris, begin, end, goes_left, out, left, right);
         };
         if (bins.chunks.empty()) {
             place(0, tris.size(), 0, left_count);
-            std::copy_n(out, tris.size(), tris.begin());
             return;
         }
         const std::size_t chunks = bins.chunks.size();
@@ -211,14 +212,9 @@ private:
         parallel_for_index(chunks, [&](std::size_t c) {
             place(c * kParallelTriangleChunk, chunk_end(c), left_before[c], left_count + right_before[c]);
         }, 1);
-        parallel_for_index(chunks, [&](std::size_t c) {
-            const std::size_t begin = c * kParallelTriangleChunk;
-            std::copy_n(out + begin, chunk_end(c) - begin, tris.begin() + static_cast<std::ptrdiff_t>(begin));
-        }, 1);
     }
 
-    std::vector<Triangle>& triangles_;
-    std::vector<Triangle>& scratch_;
+    std::vector<Triangle>* arrays_[2];
     const DacrtOptions& options_;
 };
 
