@@ -191,7 +191,8 @@ public:
             return;
         }
 
-        const TriangleSplitter::Split split = splitter_.choose(tri_begin, tri_end, array, bounds, depth);
+        const TriangleSplitter::Split split =
+            splitter_.choose(tri_begin, tri_end, array, bounds, depth);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 

@@ -30,13 +30,16 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
     to.resize(from.size());
     const std::size_t chunks = triangle_chunks(from.size());
     std::vector<NodeBounds> partial(chunks);
-    parallel_for_index(chunks, [&](std::size_t c) {
-        const std::size_t begin = c * kParallelTriangleChunk;
-        const std::size_t n = std::min(from.size() - begin, kParallelTriangleChunk);
-        std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(begin), n,
-                    to.begin() + static_cast<std::ptrdiff_t>(begin));
-        partial[c] = bounds_of(std::span(to).subspan(begin, n));
-    }, 1);
+    parallel_for_index(
+        chunks,
+        [&](std::size_t c) {
+            const std::size_t begin = c * kParallelTriangleChunk;
+            const std::size_t n = std::min(from.size() - begin, kParallelTriangleChunk);
+            std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(begin), n,
+                        to.begin() + static_cast<std::ptrdiff_t>(begin));
+            partial[c] = bounds_of(std::span(to).subspan(begin, n));
+        },
+        1);
     NodeBounds bounds;
     for (const NodeBounds& b : partial) bounds.extend(b);
     return bounds;
@@ -57,7 +60,7 @@ public:
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
         int axis;         // the axis that orders the children for near-first traversal
         NodeBounds left, right;
-        int array;        // the array that holds the children's triangles
+        int array;  // the array that holds the children's triangles
     };
 
     /// A node's triangles.
@@ -75,16 +78,21 @@ public:
         const std::size_t mid = tri_begin + count / 2;
         const bool isolate = options_.isolate_large_triangles && depth < options_.isolate_max_depth;
 
-        if (depth >= options_.balanced_below_depth) return split_at(tri_begin, mid, tri_end, array, axis);
+        if (depth >= options_.balanced_below_depth) {
+            return split_at(tri_begin, mid, tri_end, array, axis);
+        }
         if (options_.split == DacrtSplit::binned_sah && extent > 0) {
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
         }
         if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
+            if (auto split =
+                    split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
                 return *split;
             }
         }
-        if (!(extent > 0)) return split_at(tri_begin, mid, tri_end, array, axis);  // any split is as good
+        if (!(extent > 0)) {  // any split is as good
+            return split_at(tri_begin, mid, tri_end, array, axis);
+        }
         std::nth_element(tris.begin(), tris.begin() + static_cast<std::ptrdiff_t>(count / 2),
                          tris.end(), [axis](const Triangle& a, const Triangle& b) {
                              return a.centroid2(axis) < b.centroid2(axis);
@@ -95,7 +103,8 @@ public:
 private:
     // A split at `mid` of triangles already in place in `array`; the children's bounds by a
     // pass each.
-    Split split_at(std::size_t tri_begin, std::size_t mid, std::size_t tri_end, int array, int axis) {
+    Split split_at(std::size_t tri_begin, std::size_t mid, std::size_t tri_end, int array,
+                   int axis) {
         return {mid, axis, bounds_of(range(array, tri_begin, mid)),
                 bounds_of(range(array, mid, tri_end)), array};
     }
@@ -109,9 +118,10 @@ private:
                                      const NodeBounds& bounds, std::size_t large) {
         if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
         const LargeTest is_large(bounds);
-        place_triangles(range(array, tri_begin, tri_end), 0, tri_end - tri_begin,
-                        [&](const Triangle& t) { return !is_large(t); },
-                        range(1 - array, tri_begin, tri_end).data(), 0, tri_end - tri_begin - large);
+        place_triangles(
+            range(array, tri_begin, tri_end), 0, tri_end - tri_begin,
+            [&](const Triangle& t) { return !is_large(t); },
+            range(1 - array, tri_begin, tri_end).data(), 0, tri_end - tri_begin - large);
         return split_at(tri_begin, tri_end - large, tri_end, 1 - array, is_large.axis);
     }
 
@@ -123,7 +133,9 @@ private:
         const ChunkedBins chunked = bin_triangles(tris, bounds);
         const NodeBins& bins = chunked.total;
         if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, array, bounds, bins.large)) return *split;
+            if (auto split = split_large(tri_begin, tri_end, array, bounds, bins.large)) {
+                return *split;
+            }
         }
 
         // Sweep: cost of cutting before bin s = half-area x count on each side.
@@ -154,7 +166,9 @@ private:
                 best_left_count = left_count;
             }
         }
-        if (best == 0) return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, array, grid.axis);
+        if (best == 0) {
+            return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, array, grid.axis);
+        }
 
         partition_by_bin(tris, range(1 - array, tri_begin, tri_end).data(), grid, best,
                          best_left_count, chunked);
@@ -171,7 +185,8 @@ private:
     // (std::partition mispredicts about every other one).
     template <typename GoesLeft>
     static void place_triangles(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
-                                GoesLeft goes_left, Triangle* out, std::size_t left, std::size_t right) {
+                                GoesLeft goes_left, Triangle* out, std::size_t left,
+                                std::size_t right) {
         for (std::size_t i = begin; i < end; ++i) {
             const bool to_left = goes_left(tris[i]);
             out[to_left ? left : right] = tris[i];
@@ -186,7 +201,8 @@ private:
     static void partition_by_bin(std::span<const Triangle> tris, Triangle* out, const BinGrid& grid,
                                  int best, std::size_t left_count, const ChunkedBins& bins) {
         const auto goes_left = [&](const Triangle& t) { return grid.bin_of(t) < best; };
-        const auto place = [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
+        const auto place = [&](std::size_t begin, std::size_t end, std::size_t left,
+                               std::size_t right) {
             place_triangles(tris, begin, end, goes_left, out, left, right);
         };
         if (bins.chunks.empty()) {
@@ -209,9 +225,13 @@ private:
         const auto chunk_end = [&](std::size_t c) {
             return std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
         };
-        parallel_for_index(chunks, [&](std::size_t c) {
-            place(c * kParallelTriangleChunk, chunk_end(c), left_before[c], left_count + right_before[c]);
-        }, 1);
+        parallel_for_index(
+            chunks,
+            [&](std::size_t c) {
+                place(c * kParallelTriangleChunk, chunk_end(c), left_before[c],
+                      left_count + right_before[c]);
+            },
+            1);
     }
 
     std::vector<Triangle>* arrays_[2];

@@ -4,12 +4,12 @@
 // boxes and counts only, so binning is exact in any order: a large node bins its chunks
 // in parallel and merges them, with the same result as one pass.
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
-
-#include <immintrin.h>
 
 #include "glint/aabb.h"
 #include "glint/ray.h"
@@ -37,7 +37,9 @@ struct LargeTest {
 
     explicit LargeTest(const NodeBounds& bounds)
         : axis(bounds.box.longest_axis()), half(0.5f * bounds.box.extent()[axis]) {}
-    bool operator()(const Triangle& t) const { return t.bounds.hi[axis] - t.bounds.lo[axis] > half; }
+    bool operator()(const Triangle& t) const {
+        return t.bounds.hi[axis] - t.bounds.lo[axis] > half;
+    }
 };
 
 inline constexpr int kSplitBins = 16;
@@ -112,7 +114,8 @@ public:
             for (std::size_t set = 1; set < kSets; ++set) {
                 const SseBin& other = sets_[set][b];
                 bins.count[b] += counts_[set][b];
-                merged = {_mm_min_ps(merged.box_lo, other.box_lo), _mm_max_ps(merged.box_hi, other.box_hi),
+                merged = {_mm_min_ps(merged.box_lo, other.box_lo),
+                          _mm_max_ps(merged.box_hi, other.box_hi),
                           _mm_min_ps(merged.centroid_lo, other.centroid_lo),
                           _mm_max_ps(merged.centroid_hi, other.centroid_hi)};
             }
@@ -170,7 +173,8 @@ inline ChunkedBins bin_triangles(std::span<const Triangle> tris, const NodeBound
         return result;
     }
     result.chunks.resize(chunks);
-    parallel_for_index(chunks, [&](std::size_t c) { result.chunks[c] = bin_chunk(c); }, 1);
+    parallel_for_index(
+        chunks, [&](std::size_t c) { result.chunks[c] = bin_chunk(c); }, 1);
     result.total = result.chunks[0];
     for (std::size_t c = 1; c < chunks; ++c) result.total.merge(result.chunks[c]);
     return result;
