@@ -33,11 +33,11 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
     parallel_for_index(
         chunks,
         [&](std::size_t c) {
-            const std::size_t begin = c * kParallelTriangleChunk;
-            const std::size_t n = std::min(from.size() - begin, kParallelTriangleChunk);
-            std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(begin), n,
-                        to.begin() + static_cast<std::ptrdiff_t>(begin));
-            partial[c] = bounds_of(std::span(to).subspan(begin, n));
+            const TriangleChunk chunk = triangle_chunk(c, from.size());
+            const std::size_t n = chunk.end - chunk.begin;
+            std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(chunk.begin), n,
+                        to.begin() + static_cast<std::ptrdiff_t>(chunk.begin));
+            partial[c] = bounds_of(std::span(to).subspan(chunk.begin, n));
         },
         1);
     NodeBounds bounds;
@@ -222,14 +222,11 @@ private:
             left += chunk_left;
             right += chunk_all - chunk_left;
         }
-        const auto chunk_end = [&](std::size_t c) {
-            return std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
-        };
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
-                place(c * kParallelTriangleChunk, chunk_end(c), left_before[c],
-                      left_count + right_before[c]);
+                const TriangleChunk chunk = triangle_chunk(c, tris.size());
+                place(chunk.begin, chunk.end, left_before[c], left_count + right_before[c]);
             },
             1);
     }

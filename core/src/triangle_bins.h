@@ -151,6 +151,14 @@ inline std::size_t triangle_chunks(std::size_t n) {
     return (n + kParallelTriangleChunk - 1) / kParallelTriangleChunk;
 }
 
+/// The index range [begin, end) of chunk c of n triangles.
+struct TriangleChunk {
+    std::size_t begin, end;
+};
+inline TriangleChunk triangle_chunk(std::size_t c, std::size_t n) {
+    return {c * kParallelTriangleChunk, std::min(n, (c + 1) * kParallelTriangleChunk)};
+}
+
 /// A node's bins, and when it was binned in several chunks each chunk's own (a parallel
 /// partition places each chunk's triangles from its counts).
 struct ChunkedBins {
@@ -163,8 +171,8 @@ inline ChunkedBins bin_triangles(std::span<const Triangle> tris, const NodeBound
     const std::size_t chunks = triangle_chunks(tris.size());
     const auto bin_chunk = [&](std::size_t c) {
         BinAccumulator bins(bounds);
-        const std::size_t end = std::min(tris.size(), (c + 1) * kParallelTriangleChunk);
-        for (std::size_t i = c * kParallelTriangleChunk; i < end; ++i) bins.add(tris[i]);
+        const TriangleChunk chunk = triangle_chunk(c, tris.size());
+        for (std::size_t i = chunk.begin; i < chunk.end; ++i) bins.add(tris[i]);
         return bins.finish();
     };
     ChunkedBins result;
