@@ -18,6 +18,7 @@ add_executable(glint_tests
     scenes_test.cpp
     tracer_oracle_test.cpp
     triangle_bins_test.cpp
+    side_split_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
 # The SIMD-kernel and triangle-bin tests reach the tracer's private headers directly.

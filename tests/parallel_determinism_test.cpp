@@ -66,14 +66,15 @@ TEST(ParallelDacrt, EverySplitMatchesTheOracle) {
         const auto rays = testing::mixed_rays(flat, 4000, 37);
         std::vector<Hit> expected(rays.size()), actual(rays.size());
         trace_oracle(flat, rays, expected);
-        for (DacrtSplit split : {DacrtSplit::median, DacrtSplit::binned_sah}) {
+        for (DacrtSplit split :
+             {DacrtSplit::median, DacrtSplit::binned_sah, DacrtSplit::adaptive}) {
             for (bool isolate : {false, true}) {
                 DacrtOptions options = eager_spawning();
                 options.split = split;
                 options.isolate_large_triangles = isolate;
                 trace_dacrt(flat, rays, actual, options);
                 EXPECT_TRUE(testing::hits_identical(expected, actual))
-                    << testing::to_string(kind) << (split == DacrtSplit::median ? " median" : " sah")
+                    << testing::to_string(kind) << " split " << static_cast<int>(split)
                     << (isolate ? " isolating" : "");
             }
         }

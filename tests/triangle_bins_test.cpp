@@ -66,16 +66,23 @@ TEST(TriangleBins, ParallelChunksGiveTheBinsOfOnePass) {
 }
 
 TEST(TriangleBins, LargeSceneMatchesTheOracleForAnyThreadCount) {
-    // Enough triangles that the root and the first levels bin in parallel chunks.
+    // Enough triangles that the root and the first levels split in parallel chunks.
     const FlatScene flat =
         testing::make_soup(testing::SoupKind::clustered, 5 * kParallelTriangleChunk, 9);
     const auto rays = testing::mixed_rays(flat, 400, 10);
     std::vector<Hit> expected(rays.size());
     trace_oracle(flat, rays, expected);
-    for (int threads : {1, 2, 3}) {
-        std::vector<Hit> actual(rays.size());
-        tbb::task_arena(threads).execute([&] { trace_dacrt(flat, rays, actual); });
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << threads << " threads";
+    // The adaptive split takes the one-pass midpoint there (fewer rays than triangles), the
+    // binned one bins.
+    for (DacrtSplit split : {DacrtSplit::adaptive, DacrtSplit::binned_sah}) {
+        DacrtOptions options;
+        options.split = split;
+        for (int threads : {1, 2, 3}) {
+            std::vector<Hit> actual(rays.size());
+            tbb::task_arena(threads).execute([&] { trace_dacrt(flat, rays, actual, options); });
+            EXPECT_TRUE(testing::hits_identical(expected, actual))
+                << threads << " threads, split " << static_cast<int>(split);
+        }
     }
 }
 

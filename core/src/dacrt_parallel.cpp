@@ -126,6 +126,7 @@ public:
             total.leaves += s->stats.leaves;
             total.pair_tests += s->stats.pair_tests;
             total.box_tests += s->stats.box_tests;
+            total.triangles_split += s->stats.triangles_split;
             total.max_depth = std::max(total.max_depth, s->stats.max_depth);
         }
         return total;
@@ -192,7 +193,7 @@ public:
         }
 
         const TriangleSplitter::Split split =
-            splitter_.choose(tri_begin, tri_end, array, bounds, depth);
+            splitter_.choose(tri_begin, tri_end, array, bounds, depth, rays.size);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 
@@ -210,6 +211,7 @@ public:
         const bool spawn = may_spawn && depth < options_.parallel_max_depth &&
                            rays.size >= options_.parallel_min_rays &&
                            rays.size * tri_count >= options_.parallel_min_work;
+        stats.triangles_split += tri_count;
         stats.box_tests += 2 * rays.size;  // the near and the far filter each test every ray
         if (!spawn) {
             // The far child re-filters the same stream after the near child, whose hits then

@@ -1,6 +1,7 @@
 #pragma once
-// How the task-parallel tracer splits a node's triangles: the thesis's median, or a binned
-// surface-area split, with large triangles isolated near the root (see DacrtOptions).
+// How the task-parallel tracer splits a node's triangles: the thesis's median, a binned
+// surface-area split, or the adaptive split (the midpoint where triangles outnumber rays,
+// binned SAH elsewhere), with large triangles isolated near the root (see DacrtOptions).
 
 #include <algorithm>
 #include <cstddef>
@@ -11,6 +12,7 @@
 #include "glint/dacrt.h"
 #include "glint/ray.h"
 #include "glint/triangle.h"
+#include "plane_split.h"
 #include "triangle_bins.h"
 
 namespace glint {
@@ -20,6 +22,7 @@ inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
     for (const Triangle& t : triangles) {
         b.box.extend(t.bounds);
         b.centroids.extend(t.bounds.lo + t.bounds.hi);
+        b.largest = max(b.largest, t.bounds.extent());
     }
     return b;
 }
@@ -68,9 +71,10 @@ public:
         return std::span(*arrays_[array]).subspan(begin, end - begin);
     }
 
-    // Partitions the node's triangles and says where the halves meet.
+    // Partitions the node's triangles and says where the halves meet. `rays`: how many rays
+    // the node has.
     Split choose(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
-                 std::size_t depth) {
+                 std::size_t depth, std::size_t rays) {
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();
@@ -81,7 +85,10 @@ public:
         if (depth >= options_.balanced_below_depth) {
             return split_at(tri_begin, mid, tri_end, array, axis);
         }
-        if (options_.split == DacrtSplit::binned_sah && extent > 0) {
+        if (options_.split == DacrtSplit::adaptive && extent > 0 && count >= rays) {
+            return split_midpoint(tri_begin, tri_end, array, bounds, isolate);
+        }
+        if (options_.split != DacrtSplit::median && extent > 0) {
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
         }
         if (isolate) {
@@ -110,7 +117,7 @@ private:
     }
 
     static std::size_t count_large(std::span<const Triangle> tris, const NodeBounds& bounds) {
-        return static_cast<std::size_t>(std::count_if(tris.begin(), tris.end(), LargeTest(bounds)));
+        return count_triangles(tris, LargeTest(bounds));
     }
 
     // Splits the large triangles off when they are few (at most 1/8); nothing otherwise.
@@ -118,11 +125,31 @@ private:
                                      const NodeBounds& bounds, std::size_t large) {
         if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
         const LargeTest is_large(bounds);
-        place_triangles(
-            range(array, tri_begin, tri_end), 0, tri_end - tri_begin,
-            [&](const Triangle& t) { return !is_large(t); },
-            range(1 - array, tri_begin, tri_end).data(), 0, tri_end - tri_begin - large);
-        return split_at(tri_begin, tri_end - large, tri_end, 1 - array, is_large.axis);
+        const SideSplit sides =
+            split_by(range(array, tri_begin, tri_end), range(1 - array, tri_begin, tri_end).data(),
+                     [&](const Triangle& t) { return !is_large(t); });
+        return Split{tri_begin + sides.left_count, is_large.axis, sides.left, sides.right, 1 - array};
+    }
+
+    // One pass places the triangles by the midpoint of the centroids' longest axis and finds
+    // both sides' bounds (counting the large triangles first only where there may be some).
+    Split split_midpoint(std::size_t tri_begin, std::size_t tri_end, int array,
+                         const NodeBounds& bounds, bool isolate) {
+        const std::span<Triangle> tris = range(array, tri_begin, tri_end);
+        if (isolate && may_hold_large(bounds)) {
+            if (auto split = split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
+                return *split;
+            }
+        }
+        const SplitPlane plane = SplitPlane::midpoint(bounds.centroids);
+        const SideSplit sides = split_by(tris, range(1 - array, tri_begin, tri_end).data(),
+                                         [&](const Triangle& t) { return plane.goes_left(t); });
+        if (sides.left_count == 0 || sides.left_count == tris.size()) {
+            // The centroids are too close for the midpoint to fall between them (a float
+            // apart): halve by index instead.
+            return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, 1 - array, plane.axis());
+        }
+        return {tri_begin + sides.left_count, plane.axis(), sides.left, sides.right, 1 - array};
     }
 
     // One pass bins the triangles (and counts the large ones); a second partitions them.

@@ -18,17 +18,23 @@
 
 namespace glint {
 
-/// What a node knows of its triangles: their union box and the box of their centroids
-/// (centroids scaled by 2, as Triangle::centroid2 gives them).
+/// What a node knows of its triangles: their union box, the box of their centroids
+/// (centroids scaled by 2, as Triangle::centroid2 gives them), and the largest extent of
+/// any one triangle along each axis.
 struct NodeBounds {
     Aabb box;
     Aabb centroids;
+    /// +inf where not tracked (the bins do not track it; see may_hold_large).
+    Vec3 largest{0, 0, 0};
 
     void extend(const NodeBounds& b) {
         box.extend(b.box);
         centroids.extend(b.centroids);
+        largest = max(largest, b.largest);
     }
 };
+
+inline constexpr Vec3 kLargestUnknown{kInfinity, kInfinity, kInfinity};
 
 /// "Large": spans over half the node's box on the box's longest axis.
 struct LargeTest {
@@ -41,6 +47,12 @@ struct LargeTest {
         return t.bounds.hi[axis] - t.bounds.lo[axis] > half;
     }
 };
+
+/// Whether any of a node's triangles may be large, so that counting them could pay.
+inline bool may_hold_large(const NodeBounds& bounds) {
+    const LargeTest is_large(bounds);
+    return bounds.largest[is_large.axis] > is_large.half;
+}
 
 inline constexpr int kSplitBins = 16;
 
@@ -120,7 +132,8 @@ public:
                           _mm_max_ps(merged.centroid_hi, other.centroid_hi)};
             }
             bins.bounds[b] = {{to_vec3(merged.box_lo), to_vec3(merged.box_hi)},
-                              {to_vec3(merged.centroid_lo), to_vec3(merged.centroid_hi)}};
+                              {to_vec3(merged.centroid_lo), to_vec3(merged.centroid_hi)},
+                              kLargestUnknown};
         }
         return bins;
     }

@@ -27,6 +27,12 @@ enum class DacrtSplit {
     /// (area x count of each side) is least: two passes over the triangles per node, and
     /// both children's boxes come from the bins.
     binned_sah,
+    /// Where a node has at least as many triangles as rays, the midpoint of the longest
+    /// axis of its centroid box, placed in one pass that also finds both children's boxes:
+    /// there the passes over the triangles are most of the node's cost, and the better
+    /// split of binned_sah does not repay its second pass (measured, docs/performance.md).
+    /// binned_sah elsewhere.
+    adaptive,
 };
 
 /// Thresholds of the recursion.
@@ -71,7 +77,7 @@ struct DacrtOptions {
     Isa isa = Isa::automatic;
 
     /// trace_dacrt only: the split of the remaining triangles.
-    DacrtSplit split = DacrtSplit::binned_sah;
+    DacrtSplit split = DacrtSplit::adaptive;
     /// From this depth on every split halves the triangles by index, so the depth is at most
     /// this plus log2(triangles) whatever the scene (an unbalanced SAH split could otherwise
     /// peel one triangle per level).
@@ -83,6 +89,7 @@ struct DacrtStats {
     std::size_t leaves = 0;
     std::size_t pair_tests = 0;  // ray-triangle tests in leaves
     std::size_t box_tests = 0;   // ray-box tests in filters
+    std::size_t triangles_split = 0;  // triangles summed over the nodes that split
     std::size_t max_depth = 0;
 };
 
