@@ -67,7 +67,7 @@ TEST(ParallelDacrt, EverySplitMatchesTheOracle) {
         std::vector<Hit> expected(rays.size()), actual(rays.size());
         trace_oracle(flat, rays, expected);
         for (DacrtSplit split :
-             {DacrtSplit::median, DacrtSplit::binned_sah, DacrtSplit::adaptive}) {
+             {DacrtSplit::median, DacrtSplit::binned_sah, DacrtSplit::midpoint}) {
             for (bool isolate : {false, true}) {
                 DacrtOptions options = eager_spawning();
                 options.split = split;

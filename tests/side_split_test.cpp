@@ -1,9 +1,7 @@
-// The one-pass two-way split of the adaptive split and of large-triangle isolation
+// The one-pass two-way split of the midpoint split and of large-triangle isolation
 // (plane_split.h): the sides are placed as documented with the bounds of what they hold, and
 // large nodes, which place chunks in parallel, give bit for bit the result of any other
 // thread count.
-
-#include "plane_split.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "dacrt_split.h"
+#include "plane_split.h"
 #include "test_support.h"
 
 namespace glint {
@@ -37,7 +36,8 @@ bool same_bits(const NodeBounds& a, const NodeBounds& b) {
     const Vec3 vb[] = {b.box.lo, b.box.hi, b.centroids.lo, b.centroids.hi, b.largest};
     for (int k = 0; k < 5; ++k) {
         for (int axis = 0; axis < 3; ++axis) {
-            if (std::bit_cast<std::uint32_t>(va[k][axis]) != std::bit_cast<std::uint32_t>(vb[k][axis])) {
+            if (std::bit_cast<std::uint32_t>(va[k][axis]) !=
+                std::bit_cast<std::uint32_t>(vb[k][axis])) {
                 return false;
             }
         }
@@ -49,7 +49,8 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
     // Sizes below, at and above one chunk, with a partial last chunk.
     for (std::size_t count :
          {std::size_t{100}, kParallelTriangleChunk, 3 * kParallelTriangleChunk + 777}) {
-        const FlatScene flat = testing::make_soup(testing::SoupKind::huge_and_tiny, count, count + 1);
+        const FlatScene flat =
+            testing::make_soup(testing::SoupKind::huge_and_tiny, count, count + 1);
         const std::span<const Triangle> tris = flat.triangles;
         const SplitPlane plane = SplitPlane::midpoint(bounds_of(tris).centroids);
 
@@ -84,7 +85,8 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
             if (threads == 1) {
                 first = split;
             } else {
-                EXPECT_TRUE(same_bits(split.left, first.left) && same_bits(split.right, first.right))
+                EXPECT_TRUE(same_bits(split.left, first.left) &&
+                            same_bits(split.right, first.right))
                     << where << ": bounds differ in their bits from 1 thread's";
             }
         }

@@ -72,9 +72,7 @@ TEST(TriangleBins, LargeSceneMatchesTheOracleForAnyThreadCount) {
     const auto rays = testing::mixed_rays(flat, 400, 10);
     std::vector<Hit> expected(rays.size());
     trace_oracle(flat, rays, expected);
-    // The adaptive split takes the one-pass midpoint there (fewer rays than triangles), the
-    // binned one bins.
-    for (DacrtSplit split : {DacrtSplit::adaptive, DacrtSplit::binned_sah}) {
+    for (DacrtSplit split : {DacrtSplit::midpoint, DacrtSplit::binned_sah}) {
         DacrtOptions options;
         options.split = split;
         for (int threads : {1, 2, 3}) {

@@ -193,7 +193,7 @@ public:
         }
 
         const TriangleSplitter::Split split =
-            splitter_.choose(tri_begin, tri_end, array, bounds, depth, rays.size);
+            splitter_.choose(tri_begin, tri_end, array, bounds, depth);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 

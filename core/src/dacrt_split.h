@@ -1,7 +1,7 @@
 #pragma once
 // How the task-parallel tracer splits a node's triangles: the thesis's median, a binned
-// surface-area split, or the adaptive split (the midpoint where triangles outnumber rays,
-// binned SAH elsewhere), with large triangles isolated near the root (see DacrtOptions).
+// surface-area split, or the midpoint in one pass, with large triangles isolated near the
+// root (see DacrtOptions).
 
 #include <algorithm>
 #include <cstddef>
@@ -71,10 +71,9 @@ public:
         return std::span(*arrays_[array]).subspan(begin, end - begin);
     }
 
-    // Partitions the node's triangles and says where the halves meet. `rays`: how many rays
-    // the node has.
+    // Partitions the node's triangles and says where the halves meet.
     Split choose(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
-                 std::size_t depth, std::size_t rays) {
+                 std::size_t depth) {
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();
@@ -85,10 +84,10 @@ public:
         if (depth >= options_.balanced_below_depth) {
             return split_at(tri_begin, mid, tri_end, array, axis);
         }
-        if (options_.split == DacrtSplit::adaptive && extent > 0 && count >= rays) {
+        if (options_.split == DacrtSplit::midpoint && extent > 0) {
             return split_midpoint(tri_begin, tri_end, array, bounds, isolate);
         }
-        if (options_.split != DacrtSplit::median && extent > 0) {
+        if (options_.split == DacrtSplit::binned_sah && extent > 0) {
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
         }
         if (isolate) {
@@ -128,7 +127,8 @@ private:
         const SideSplit sides =
             split_by(range(array, tri_begin, tri_end), range(1 - array, tri_begin, tri_end).data(),
                      [&](const Triangle& t) { return !is_large(t); });
-        return Split{tri_begin + sides.left_count, is_large.axis, sides.left, sides.right, 1 - array};
+        return Split{tri_begin + sides.left_count, is_large.axis, sides.left, sides.right,
+                     1 - array};
     }
 
     // One pass places the triangles by the midpoint of the centroids' longest axis and finds
@@ -137,7 +137,8 @@ private:
                          const NodeBounds& bounds, bool isolate) {
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         if (isolate && may_hold_large(bounds)) {
-            if (auto split = split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
+            if (auto split =
+                    split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
                 return *split;
             }
         }
@@ -147,7 +148,8 @@ private:
         if (sides.left_count == 0 || sides.left_count == tris.size()) {
             // The centroids are too close for the midpoint to fall between them (a float
             // apart): halve by index instead.
-            return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, 1 - array, plane.axis());
+            return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, 1 - array,
+                            plane.axis());
         }
         return {tri_begin + sides.left_count, plane.axis(), sides.left, sides.right, 1 - array};
     }

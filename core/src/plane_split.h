@@ -1,6 +1,6 @@
 #pragma once
 // Two-way splits in one pass (dacrt_split.h): each triangle goes to its side, by its
-// centroid against a plane (the adaptive split's midpoint) or by size (isolating large
+// centroid against a plane (the midpoint split) or by size (isolating large
 // triangles), and both sides' bounds are gathered while the triangles are placed, so a node
 // costs one pass over its triangles where the binned split costs two. Large nodes place
 // fixed chunks in parallel after counting each chunk's sides; bounds are exact in any
@@ -106,11 +106,6 @@ private:
     struct SseSide {
         __m128 box_lo, box_hi, centroid_lo, centroid_hi, largest;
     };
-    static Vec3 to_vec3(__m128 v) {
-        alignas(16) float f[4];
-        _mm_store_ps(f, v);
-        return {f[0], f[1], f[2]};
-    }
 
     SseSide sets_[kSets][2];
     std::size_t added_ = 0;
@@ -178,7 +173,8 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
         [&](std::size_t c) {
             const TriangleChunk chunk = triangle_chunk(c, n);
             std::size_t left = 0;
-            for (std::size_t i = chunk.begin; i < chunk.end; ++i) left += goes_left(tris[i]) ? 1 : 0;
+            for (std::size_t i = chunk.begin; i < chunk.end; ++i)
+                left += goes_left(tris[i]) ? 1 : 0;
             left_before[c + 1] = left;
         },
         1);

@@ -54,6 +54,13 @@ inline bool may_hold_large(const NodeBounds& bounds) {
     return bounds.largest[is_large.axis] > is_large.half;
 }
 
+/// Lanes x, y, z of an SSE register of box bounds.
+inline Vec3 to_vec3(__m128 v) {
+    alignas(16) float f[4];
+    _mm_store_ps(f, v);
+    return {f[0], f[1], f[2]};
+}
+
 inline constexpr int kSplitBins = 16;
 
 /// The bins of a node: kSplitBins equal slices of its centroid box's longest axis.
@@ -143,11 +150,6 @@ private:
     struct SseBin {
         __m128 box_lo, box_hi, centroid_lo, centroid_hi;
     };
-    static Vec3 to_vec3(__m128 v) {
-        alignas(16) float f[4];
-        _mm_store_ps(f, v);
-        return {f[0], f[1], f[2]};
-    }
 
     BinGrid grid_;
     LargeTest is_large_;

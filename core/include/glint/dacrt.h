@@ -27,12 +27,11 @@ enum class DacrtSplit {
     /// (area x count of each side) is least: two passes over the triangles per node, and
     /// both children's boxes come from the bins.
     binned_sah,
-    /// Where a node has at least as many triangles as rays, the midpoint of the longest
-    /// axis of its centroid box, placed in one pass that also finds both children's boxes:
-    /// there the passes over the triangles are most of the node's cost, and the better
-    /// split of binned_sah does not repay its second pass (measured, docs/performance.md).
-    /// binned_sah elsewhere.
-    adaptive,
+    /// The midpoint of the longest axis of the centroid box, placed in one pass that also
+    /// finds both children's boxes. Its tree is a little worse than binned_sah's (about 3%
+    /// more ray-box tests on dragon-room) but each node costs one pass over its triangles
+    /// instead of two, which pays where triangles are many (docs/performance.md).
+    midpoint,
 };
 
 /// Thresholds of the recursion.
@@ -77,7 +76,7 @@ struct DacrtOptions {
     Isa isa = Isa::automatic;
 
     /// trace_dacrt only: the split of the remaining triangles.
-    DacrtSplit split = DacrtSplit::adaptive;
+    DacrtSplit split = DacrtSplit::midpoint;
     /// From this depth on every split halves the triangles by index, so the depth is at most
     /// this plus log2(triangles) whatever the scene (an unbalanced SAH split could otherwise
     /// peel one triangle per level).
