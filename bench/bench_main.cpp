@@ -228,16 +228,22 @@ void register_all() {
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime()
                 ->MinTime(0.5);
-            // The same at all cores with the thesis's leaf rule alone (no leaves by cost).
+            // The same at all cores with the thesis's leaf rule alone (no leaves by cost),
             DacrtOptions thesis_leaves;
             thesis_leaves.leaf_cost_ratio = 0;
-            benchmark::RegisterBenchmark(("dacrt-thesis-leaves/" + std::string(scene) + "/" + to_string(kind)).c_str(),
-                                         BM_Dacrt, std::string(scene), kind, thesis_leaves)
-                ->Arg(cores)
-                ->ArgName("threads")
-                ->Unit(benchmark::kMillisecond)
-                ->UseRealTime()
-                ->MinTime(0.5);
+            // And with the binned SAH split instead of the one-pass midpoint.
+            DacrtOptions sah;
+            sah.split = DacrtSplit::binned_sah;
+            for (const auto& [label, options] : {std::pair{"dacrt-thesis-leaves/", thesis_leaves},
+                                                 std::pair{"dacrt-sah/", sah}}) {
+                benchmark::RegisterBenchmark((label + std::string(scene) + "/" + to_string(kind)).c_str(),
+                                             BM_Dacrt, std::string(scene), kind, options)
+                    ->Arg(cores)
+                    ->ArgName("threads")
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime()
+                    ->MinTime(0.5);
+            }
         }
 #if GLINT_HAVE_EMBREE
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
