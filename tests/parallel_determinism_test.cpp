@@ -122,6 +122,27 @@ TEST(ParallelDacrt, CostRuleMakesEarlierLeavesWithTheSameAnswers) {
     }
 }
 
+// triangles_split counts every triangle of every node that splits: the root's all, and
+// never more than all of them per level. Fewer leaves (the cost rule) split fewer.
+TEST(ParallelDacrt, CountsTheTrianglesOfEverySplit) {
+    const FlatScene flat = testing::make_soup(SoupKind::uniform, 4000, 47);
+    const auto rays = testing::mixed_rays(flat, 3000, 53);
+    std::vector<Hit> hits(rays.size());
+    DacrtOptions thesis_rule;
+    thesis_rule.leaf_cost_ratio = 0;
+    for (DacrtSplit split : {DacrtSplit::midpoint, DacrtSplit::binned_sah}) {
+        DacrtOptions by_cost;
+        by_cost.split = thesis_rule.split = split;
+        const DacrtStats cost_stats = trace_dacrt(flat, rays, hits, by_cost);
+        const DacrtStats thesis_stats = trace_dacrt(flat, rays, hits, thesis_rule);
+        for (const DacrtStats& stats : {cost_stats, thesis_stats}) {
+            EXPECT_GE(stats.triangles_split, flat.size());
+            EXPECT_LE(stats.triangles_split, flat.size() * stats.max_depth);
+        }
+        EXPECT_LT(cost_stats.triangles_split, thesis_stats.triangles_split);
+    }
+}
+
 // A workspace reused across calls of different sizes and scenes gives the answers a fresh
 // one gives.
 TEST(ParallelDacrt, ReusedWorkspaceChangesNothing) {

@@ -28,8 +28,8 @@ enum class DacrtSplit {
     /// both children's boxes come from the bins.
     binned_sah,
     /// The midpoint of the longest axis of the centroid box, placed in one pass that also
-    /// finds both children's boxes. Its tree is a little worse than binned_sah's (about 3%
-    /// more ray-box tests on dragon-room) but each node costs one pass over its triangles
+    /// finds both children's boxes. Its tree is a little worse than binned_sah's (3-4% more
+    /// ray-box tests on dragon-room) but each node costs one pass over its triangles
     /// instead of two, which pays where triangles are many (docs/performance.md).
     midpoint,
 };
