@@ -217,10 +217,12 @@ private:
                                 GoesLeft goes_left, Triangle* out, std::size_t left,
                                 std::size_t right) {
         for (std::size_t i = begin; i < end; ++i) {
-            const bool to_left = goes_left(tris[i]);
-            out[to_left ? left : right] = tris[i];
-            left += to_left ? 1 : 0;
-            right += to_left ? 0 : 1;
+            // The slot by arithmetic, as in split_by (plane_split.h): GCC 12 branches on a
+            // choice.
+            const std::size_t go_left = goes_left(tris[i]) ? 1 : 0;
+            out[right + (left - right) * go_left] = tris[i];
+            left += go_left;
+            right += 1 - go_left;
         }
     }
 

@@ -155,9 +155,12 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
         SideAccumulator sides;
         for (std::size_t i = begin; i < end; ++i) {
             const bool to_left = goes_left(tris[i]);
-            right -= to_left ? 0 : 1;
-            out[to_left ? left : right] = tris[i];
-            left += to_left ? 1 : 0;
+            // The slot by arithmetic: written as a choice, GCC 12 branches on it, and the
+            // branch mispredicts about every other triangle.
+            const std::size_t go_left = to_left ? 1 : 0;
+            right -= 1 - go_left;
+            out[right + (left - right) * go_left] = tris[i];
+            left += go_left;
             sides.add(tris[i], to_left);
         }
         const std::array<NodeBounds, 2> bounds = sides.finish();
