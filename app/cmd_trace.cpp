@@ -20,7 +20,7 @@ namespace glint::app {
 namespace {
 
 struct TraceArgs {
-    std::string scene, rays, out, tracer = "dacrt", isa = "auto";
+    std::string scene, rays, out, tracer = "dacrt", isa = "auto", split = "midpoint";
     int threads = 0;
     bool json = false;
 };
@@ -54,6 +54,9 @@ int run_trace(const TraceArgs& args) {
     } else {
         DacrtOptions options;
         options.isa = isa;
+        options.split = args.split == "median" ? DacrtSplit::median
+                        : args.split == "sah"  ? DacrtSplit::binned_sah
+                                               : DacrtSplit::midpoint;
         trace_dacrt(flat, rays, hits, options);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -103,6 +106,11 @@ Command add_trace_command(CLI::App& app) {
                     "SIMD width of the dacrt filters and leaves: auto (widest supported), "
                     "scalar, sse4, avx2, avx512; every choice gives identical hits")
         ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
+    cmd->add_option("--split", args->split,
+                    "how dacrt splits a node's triangles: midpoint (one pass, the default), sah "
+                    "(16 binned surface-area cuts) or median (the thesis's nth_element); every "
+                    "choice gives identical hits")
+        ->check(CLI::IsMember({"midpoint", "sah", "median"}));
     cmd->add_flag("--json", args->json, "print one line of JSON instead of the table");
     return {cmd, [args] { return run_trace(*args); }};
 }

@@ -84,6 +84,23 @@ TEST_F(Cli, EveryIsaGivesTheSameHits) {
                         " --isa neon").status, 2);
 }
 
+TEST_F(Cli, EverySplitGivesTheOraclesHits) {
+    ASSERT_EQ(run_glint("rays --scene default --kind reflect --size 96 54 --out " + path("r.rays")).status, 0);
+    ASSERT_EQ(run_glint("trace --scene default --tracer oracle --rays " + path("r.rays") +
+                        " --out " + path("o.hits")).status, 0);
+    const auto expected = read_hits(dir_ / "o.hits");
+    for (const char* split : {"midpoint", "sah", "median"}) {
+        const auto r = run_glint("trace --scene default --rays " + path("r.rays") + " --out " +
+                                 path("h.hits") + " --split " + split);
+        ASSERT_EQ(r.status, 0) << split << ": " << r.output;
+        EXPECT_EQ(read_hits(dir_ / "h.hits"), expected) << split;
+    }
+    const auto bad = run_glint("trace --scene default --rays " + path("r.rays") + " --out " +
+                               path("h.hits") + " --split kd");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.output.find("--split"), std::string::npos) << bad.output;
+}
+
 TEST_F(Cli, NanRaysMissAndTheRestAreTraced) {
     auto rays = testing::random_rays(50, 4, 3.0f);
     rays[3].origin.x = std::numeric_limits<float>::quiet_NaN();
