@@ -199,8 +199,7 @@ private:
             return split_at(tri_begin, tri_begin + tris.size() / 2, tri_end, array, grid.axis);
         }
 
-        partition_by_bin(tris, range(1 - array, tri_begin, tri_end).data(), grid, best,
-                         best_left_count, chunked);
+        partition_by_bin(tris, range(1 - array, tri_begin, tri_end).data(), grid, best, chunked);
         Split split{tri_begin + best_left_count, grid.axis, {}, {}, 1 - array};
         for (int b = 0; b < kSplitBins; ++b) {
             NodeBounds& side = b < best ? split.left : split.right;
@@ -209,35 +208,20 @@ private:
         return split;
     }
 
-    // Writes tris[begin, end) to `out`, those that go left from index `left` on and the
-    // others from index `right` on, each side in its order, with no branch per triangle
-    // (std::partition mispredicts about every other one).
-    template <typename GoesLeft>
-    static void place_triangles(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
-                                GoesLeft goes_left, Triangle* out, std::size_t left,
-                                std::size_t right) {
-        for (std::size_t i = begin; i < end; ++i) {
-            // The slot by arithmetic, as in split_by (plane_split.h): GCC 12 branches on a
-            // choice.
-            const std::size_t go_left = goes_left(tris[i]) ? 1 : 0;
-            out[right + (left - right) * go_left] = tris[i];
-            left += go_left;
-            right += 1 - go_left;
-        }
-    }
-
-    // Writes `tris` to `out`: those of bins below `best` (left_count of them) first and the
-    // others behind them, each side in its order. A node of several chunks places them in
-    // parallel, each from its own counts.
+    // Writes `tris` to `out` by place_sides (plane_split.h): those of bins below `best`
+    // first, the others from the end down. A node of several chunks places them in
+    // parallel, each chunk from its own bins' counts.
     static void partition_by_bin(std::span<const Triangle> tris, Triangle* out, const BinGrid& grid,
-                                 int best, std::size_t left_count, const ChunkedBins& bins) {
+                                 int best, const ChunkedBins& bins) {
         const auto goes_left = [&](const Triangle& t) { return grid.bin_of(t) < best; };
         const auto place = [&](std::size_t begin, std::size_t end, std::size_t left,
                                std::size_t right) {
-            place_triangles(tris, begin, end, goes_left, out, left, right);
+            place_sides(tris, begin, end, goes_left, out, left, right,
+                        [](const Triangle&, bool) {});
         };
+        const std::size_t n = tris.size();
         if (bins.chunks.empty()) {
-            place(0, tris.size(), 0, left_count);
+            place(0, n, 0, n);
             return;
         }
         const std::size_t chunks = bins.chunks.size();
@@ -256,8 +240,8 @@ private:
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
-                const TriangleChunk chunk = triangle_chunk(c, tris.size());
-                place(chunk.begin, chunk.end, left_before[c], left_count + right_before[c]);
+                const TriangleChunk chunk = triangle_chunk(c, n);
+                place(chunk.begin, chunk.end, left_before[c], n - right_before[c]);
             },
             1);
     }

@@ -58,13 +58,13 @@ private:
 
 /// Gathers the bounds of both sides, one triangle at a time, in SSE registers like
 /// BinAccumulator (and, like it, in four sets taken in turn, so that consecutive triangles
-/// of one side do not wait for each other's read-modify-write).
+/// of one side do not wait for each other's read-modify-write), with the largest extent of
+/// any one triangle.
 class SideAccumulator {
 public:
     SideAccumulator() {
-        const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
         for (auto& set : sets_) {
-            for (SseSide& side : set) side = {inf, minus_inf, inf, minus_inf, _mm_setzero_ps()};
+            for (SseSide& side : set) side = {SseBounds::empty(), _mm_setzero_ps()};
         }
     }
 
@@ -72,12 +72,8 @@ public:
         // Lanes x, y, z; lane 3 (hi.x, or the id) is ignored.
         const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
         const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
-        const __m128 centroid2 = _mm_add_ps(box_lo, box_hi);
         SseSide& side = sets_[added_++ % kSets][left ? 0 : 1];
-        side.box_lo = _mm_min_ps(side.box_lo, box_lo);
-        side.box_hi = _mm_max_ps(side.box_hi, box_hi);
-        side.centroid_lo = _mm_min_ps(side.centroid_lo, centroid2);
-        side.centroid_hi = _mm_max_ps(side.centroid_hi, centroid2);
+        side.bounds.extend(box_lo, box_hi, _mm_add_ps(box_lo, box_hi));
         side.largest = _mm_max_ps(side.largest, _mm_sub_ps(box_hi, box_lo));
     }
 
@@ -87,16 +83,10 @@ public:
         for (int s = 0; s < 2; ++s) {
             SseSide merged = sets_[0][s];
             for (std::size_t set = 1; set < kSets; ++set) {
-                const SseSide& other = sets_[set][s];
-                merged = {_mm_min_ps(merged.box_lo, other.box_lo),
-                          _mm_max_ps(merged.box_hi, other.box_hi),
-                          _mm_min_ps(merged.centroid_lo, other.centroid_lo),
-                          _mm_max_ps(merged.centroid_hi, other.centroid_hi),
-                          _mm_max_ps(merged.largest, other.largest)};
+                merged.bounds.extend(sets_[set][s].bounds);
+                merged.largest = _mm_max_ps(merged.largest, sets_[set][s].largest);
             }
-            sides[s] = {{to_vec3(merged.box_lo), to_vec3(merged.box_hi)},
-                        {to_vec3(merged.centroid_lo), to_vec3(merged.centroid_hi)},
-                        to_vec3(merged.largest)};
+            sides[s] = merged.bounds.node_bounds(to_vec3(merged.largest));
         }
         return sides;
     }
@@ -104,7 +94,8 @@ public:
 private:
     static constexpr std::size_t kSets = 4;
     struct SseSide {
-        __m128 box_lo, box_hi, centroid_lo, centroid_hi, largest;
+        SseBounds bounds;
+        __m128 largest;
     };
 
     SseSide sets_[kSets][2];
@@ -140,10 +131,28 @@ std::size_t count_triangles(std::span<const Triangle> tris, const Pred& pred) {
     return total;
 }
 
-/// Writes `tris` to `out` (as many): those that go left from out[0] up, in their order, and
-/// the others from out[n - 1] down, in their order, with no branch per triangle (a
-/// partition that branches mispredicts about every other triangle), and finds both sides'
-/// bounds on the way.
+/// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
+/// and the others from out[right - 1] down, in their order, with no branch per triangle (a
+/// partition that branches mispredicts about every other triangle), calling
+/// seen(triangle, goes_left) for each. Returns how many went left.
+template <typename GoesLeft, typename Seen>
+std::size_t place_sides(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
+                        const GoesLeft& goes_left, Triangle* out, std::size_t left,
+                        std::size_t right, Seen&& seen) {
+    const std::size_t left_begin = left;
+    for (std::size_t i = begin; i < end; ++i) {
+        const bool to_left = goes_left(tris[i]);
+        // The slot by arithmetic: written as a choice, GCC 12 branches on it.
+        const std::size_t go_left = to_left ? 1 : 0;
+        right -= 1 - go_left;
+        out[right + (left - right) * go_left] = tris[i];
+        left += go_left;
+        seen(tris[i], to_left);
+    }
+    return left - left_begin;
+}
+
+/// Writes `tris` to `out` (as many) by place_sides, and finds both sides' bounds on the way.
 template <typename GoesLeft>
 SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft& goes_left) {
     const std::size_t n = tris.size();
@@ -151,20 +160,12 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
     // down.
     const auto place = [&](std::size_t begin, std::size_t end, std::size_t left,
                            std::size_t right) {
-        const std::size_t left_begin = left;
         SideAccumulator sides;
-        for (std::size_t i = begin; i < end; ++i) {
-            const bool to_left = goes_left(tris[i]);
-            // The slot by arithmetic: written as a choice, GCC 12 branches on it, and the
-            // branch mispredicts about every other triangle.
-            const std::size_t go_left = to_left ? 1 : 0;
-            right -= 1 - go_left;
-            out[right + (left - right) * go_left] = tris[i];
-            left += go_left;
-            sides.add(tris[i], to_left);
-        }
+        const std::size_t left_count =
+            place_sides(tris, begin, end, goes_left, out, left, right,
+                        [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
         const std::array<NodeBounds, 2> bounds = sides.finish();
-        return SideSplit{left - left_begin, bounds[0], bounds[1]};
+        return SideSplit{left_count, bounds[0], bounds[1]};
     };
     const std::size_t chunks = triangle_chunks(n);
     if (chunks <= 1) return place(0, n, 0, n);

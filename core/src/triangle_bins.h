@@ -61,6 +61,35 @@ inline Vec3 to_vec3(__m128 v) {
     return {f[0], f[1], f[2]};
 }
 
+/// A box and a centroid box in SSE registers (x86-64's baseline; lanes x, y, z, lane 3
+/// ignored), extended with minps/maxps: the same a < b ? a : b as Aabb::extend.
+struct SseBounds {
+    __m128 box_lo, box_hi, centroid_lo, centroid_hi;
+
+    static SseBounds empty() {
+        const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
+        return {inf, minus_inf, inf, minus_inf};
+    }
+    /// By one triangle's box (lo, hi) and its centroid times 2.
+    void extend(__m128 lo, __m128 hi, __m128 centroid2) {
+        box_lo = _mm_min_ps(box_lo, lo);
+        box_hi = _mm_max_ps(box_hi, hi);
+        centroid_lo = _mm_min_ps(centroid_lo, centroid2);
+        centroid_hi = _mm_max_ps(centroid_hi, centroid2);
+    }
+    void extend(const SseBounds& b) {
+        box_lo = _mm_min_ps(box_lo, b.box_lo);
+        box_hi = _mm_max_ps(box_hi, b.box_hi);
+        centroid_lo = _mm_min_ps(centroid_lo, b.centroid_lo);
+        centroid_hi = _mm_max_ps(centroid_hi, b.centroid_hi);
+    }
+    NodeBounds node_bounds(Vec3 largest) const {
+        return {{to_vec3(box_lo), to_vec3(box_hi)},
+                {to_vec3(centroid_lo), to_vec3(centroid_hi)},
+                largest};
+    }
+};
+
 inline constexpr int kSplitBins = 16;
 
 /// The bins of a node: kSplitBins equal slices of its centroid box's longest axis.
@@ -95,16 +124,14 @@ struct NodeBins {
     }
 };
 
-/// Fills the bins of one node, one triangle at a time. The boxes live in SSE registers
-/// (x86-64's baseline), extended with minps/maxps, the same a < b ? a : b as Aabb::extend.
-/// Neighbouring triangles tend to share a bin, and each one's read-modify-write of that bin
-/// would wait for the last; four sets of bins, taken in turn, make those chains shorter.
+/// Fills the bins of one node, one triangle at a time, in SSE registers. Neighbouring
+/// triangles tend to share a bin, and each one's read-modify-write of that bin would wait
+/// for the last; four sets of bins, taken in turn, make those chains shorter.
 class BinAccumulator {
 public:
     explicit BinAccumulator(const NodeBounds& bounds) : grid_(bounds), is_large_(bounds) {
-        const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
         for (auto& set : sets_) {
-            for (SseBin& b : set) b = {inf, minus_inf, inf, minus_inf};
+            for (SseBounds& b : set) b = SseBounds::empty();
         }
     }
 
@@ -112,15 +139,10 @@ public:
         // Lanes x, y, z of the box; lane 3 (hi.x, or the id) is ignored.
         const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
         const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
-        const __m128 centroid2 = _mm_add_ps(box_lo, box_hi);
         const int b = grid_.bin_of(t);
         const std::size_t set = added_++ % kSets;
-        SseBin& bin = sets_[set][b];
         ++counts_[set][b];
-        bin.box_lo = _mm_min_ps(bin.box_lo, box_lo);
-        bin.box_hi = _mm_max_ps(bin.box_hi, box_hi);
-        bin.centroid_lo = _mm_min_ps(bin.centroid_lo, centroid2);
-        bin.centroid_hi = _mm_max_ps(bin.centroid_hi, centroid2);
+        sets_[set][b].extend(box_lo, box_hi, _mm_add_ps(box_lo, box_hi));
         large_ += is_large_(t) ? 1 : 0;
     }
 
@@ -128,32 +150,23 @@ public:
         NodeBins bins;
         bins.large = large_;
         for (int b = 0; b < kSplitBins; ++b) {
-            SseBin merged = sets_[0][b];
+            SseBounds merged = sets_[0][b];
             bins.count[b] = counts_[0][b];
             for (std::size_t set = 1; set < kSets; ++set) {
-                const SseBin& other = sets_[set][b];
+                merged.extend(sets_[set][b]);
                 bins.count[b] += counts_[set][b];
-                merged = {_mm_min_ps(merged.box_lo, other.box_lo),
-                          _mm_max_ps(merged.box_hi, other.box_hi),
-                          _mm_min_ps(merged.centroid_lo, other.centroid_lo),
-                          _mm_max_ps(merged.centroid_hi, other.centroid_hi)};
             }
-            bins.bounds[b] = {{to_vec3(merged.box_lo), to_vec3(merged.box_hi)},
-                              {to_vec3(merged.centroid_lo), to_vec3(merged.centroid_hi)},
-                              kLargestUnknown};
+            bins.bounds[b] = merged.node_bounds(kLargestUnknown);
         }
         return bins;
     }
 
 private:
     static constexpr std::size_t kSets = 4;
-    struct SseBin {
-        __m128 box_lo, box_hi, centroid_lo, centroid_hi;
-    };
 
     BinGrid grid_;
     LargeTest is_large_;
-    SseBin sets_[kSets][kSplitBins];
+    SseBounds sets_[kSets][kSplitBins];
     std::size_t counts_[kSets][kSplitBins] = {};
     std::size_t added_ = 0, large_ = 0;
 };
