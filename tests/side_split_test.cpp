@@ -1,12 +1,13 @@
-// The one-pass two-way split of the midpoint split and of large-triangle isolation
-// (plane_split.h): the sides are placed as documented with the bounds of what they hold, and
-// large nodes, which place chunks in parallel, give bit for bit the result of any other
-// thread count.
+// The two-way splits of plane_split.h, the midpoint split's and large-triangle isolation's:
+// the sides are placed as documented with the bounds of what they hold, and large nodes,
+// which work in parallel chunks, give bit for bit the result of any other thread count.
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <bit>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,19 +94,78 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
     }
 }
 
-TEST(SideSplit, CountsTrianglesInParallelChunks) {
+std::vector<std::uint32_t> ids_of(std::span<const Triangle> tris) {
+    std::vector<std::uint32_t> ids;
+    for (const Triangle& t : tris) ids.push_back(t.id);
+    return ids;
+}
+
+TEST(SideSplit, SplitsOffTheLargeTrianglesInPlaceForAnyThreadCount) {
+    for (std::size_t count :
+         {std::size_t{100}, kParallelTriangleChunk, 3 * kParallelTriangleChunk + 777}) {
+        const FlatScene flat = testing::make_soup(testing::SoupKind::huge_and_tiny, count, count);
+        const std::vector<Triangle>& tris = flat.triangles;
+        const LargeTest is_large(bounds_of(tris));
+        std::vector<Triangle> small, large;
+        for (const Triangle& t : tris) (is_large(t) ? large : small).push_back(t);
+        ASSERT_FALSE(large.empty());
+        ASSERT_FALSE(small.empty());
+        const std::size_t boundary = small.size();
+
+        std::vector<Triangle> first;
+        SideSplit first_split{};
+        for (int threads : {1, 2, 5}) {
+            const std::string where =
+                std::to_string(count) + " triangles, " + std::to_string(threads) + " threads";
+            std::vector<Triangle> moved = tris;
+            std::optional<SideSplit> split;
+            tbb::task_arena(threads).execute(
+                [&] { split = split_off_in_place(std::span(moved), is_large, large.size()); });
+            ASSERT_TRUE(split.has_value()) << where;
+            EXPECT_EQ(split->left_count, boundary) << where;
+            for (std::size_t i = 0; i < moved.size(); ++i) {
+                EXPECT_EQ(is_large(moved[i]), i >= boundary) << where << ", slot " << i;
+                // Only what had to move moved.
+                if (is_large(tris[i]) == (i >= boundary)) {
+                    EXPECT_EQ(moved[i].id, tris[i].id) << where << ", slot " << i;
+                }
+            }
+            std::vector<std::uint32_t> all = ids_of(moved), expected = ids_of(tris);
+            std::sort(all.begin(), all.end());
+            std::sort(expected.begin(), expected.end());
+            EXPECT_EQ(all, expected) << where << ": not a permutation";
+            expect_equal(split->left, bounds_of(small), where + ", small side");
+            expect_equal(split->right, bounds_of(large), where + ", large side");
+            if (threads == 1) {
+                first = moved;
+                first_split = *split;
+            } else {
+                EXPECT_EQ(ids_of(moved), ids_of(first))
+                    << where << ": the order differs from 1 thread's";
+                EXPECT_TRUE(same_bits(split->left, first_split.left) &&
+                            same_bits(split->right, first_split.right))
+                    << where << ": bounds differ in their bits from 1 thread's";
+            }
+        }
+    }
+}
+
+TEST(SideSplit, SplitsOffNothingWhenNoneOrTooManyQualify) {
     const FlatScene flat =
         testing::make_soup(testing::SoupKind::huge_and_tiny, 2 * kParallelTriangleChunk + 5, 3);
-    const NodeBounds bounds = bounds_of(flat.triangles);
-    const LargeTest is_large(bounds);
-    std::size_t expected = 0;
-    for (const Triangle& t : flat.triangles) expected += is_large(t) ? 1 : 0;
-    ASSERT_GT(expected, 0u);
-    for (int threads : {1, 2, 5}) {
-        std::size_t actual = 0;
-        tbb::task_arena(threads).execute(
-            [&] { actual = count_triangles(std::span<const Triangle>(flat.triangles), is_large); });
-        EXPECT_EQ(actual, expected) << threads << " threads";
+    const LargeTest is_large(bounds_of(flat.triangles));
+    std::size_t large = 0;
+    for (const Triangle& t : flat.triangles) large += is_large(t) ? 1 : 0;
+    ASSERT_GT(large, 1u);
+    for (int threads : {1, 2}) {
+        std::vector<Triangle> tris = flat.triangles;
+        tbb::task_arena(threads).execute([&] {
+            EXPECT_FALSE(split_off_in_place(std::span(tris), is_large, large - 1).has_value());
+            EXPECT_FALSE(
+                split_off_in_place(std::span(tris), [](const Triangle&) { return false; }, large)
+                    .has_value());
+        });
+        EXPECT_EQ(ids_of(tris), ids_of(flat.triangles)) << threads << " threads: triangles moved";
     }
 }
 

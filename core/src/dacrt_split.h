@@ -91,10 +91,7 @@ public:
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
         }
         if (isolate) {
-            if (auto split =
-                    split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
-                return *split;
-            }
+            if (auto split = split_large(tri_begin, tri_end, array, bounds)) return *split;
         }
         if (!(extent > 0)) {  // any split is as good
             return split_at(tri_begin, mid, tri_end, array, axis);
@@ -115,33 +112,26 @@ private:
                 bounds_of(range(array, mid, tri_end)), array};
     }
 
-    static std::size_t count_large(std::span<const Triangle> tris, const NodeBounds& bounds) {
-        return count_triangles(tris, LargeTest(bounds));
-    }
-
-    // Splits the large triangles off when they are few (at most 1/8); nothing otherwise.
+    // Splits the large triangles off, in place to the end of the node, when they are few (at
+    // most 1/8); nothing otherwise.
     std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end, int array,
-                                     const NodeBounds& bounds, std::size_t large) {
-        if (large == 0 || large > (tri_end - tri_begin) / 8) return std::nullopt;
+                                     const NodeBounds& bounds) {
         const LargeTest is_large(bounds);
-        const SideSplit sides =
-            split_by(range(array, tri_begin, tri_end), range(1 - array, tri_begin, tri_end).data(),
-                     [&](const Triangle& t) { return !is_large(t); });
-        return Split{tri_begin + sides.left_count, is_large.axis, sides.left, sides.right,
-                     1 - array};
+        const std::optional<SideSplit> sides = split_off_in_place(
+            range(array, tri_begin, tri_end), is_large, (tri_end - tri_begin) / 8);
+        if (!sides) return std::nullopt;
+        return Split{tri_begin + sides->left_count, is_large.axis, sides->left, sides->right,
+                     array};
     }
 
     // One pass places the triangles by the midpoint of the centroids' longest axis and finds
-    // both sides' bounds (counting the large triangles first only where there may be some).
+    // both sides' bounds (splitting off the large triangles first only where there may be some).
     Split split_midpoint(std::size_t tri_begin, std::size_t tri_end, int array,
                          const NodeBounds& bounds, bool isolate) {
-        const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         if (isolate && may_hold_large(bounds)) {
-            if (auto split =
-                    split_large(tri_begin, tri_end, array, bounds, count_large(tris, bounds))) {
-                return *split;
-            }
+            if (auto split = split_large(tri_begin, tri_end, array, bounds)) return *split;
         }
+        const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const SplitPlane plane = SplitPlane::midpoint(bounds.centroids);
         const SideSplit sides = split_by(tris, range(1 - array, tri_begin, tri_end).data(),
                                          [&](const Triangle& t) { return plane.goes_left(t); });
@@ -161,10 +151,8 @@ private:
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const ChunkedBins chunked = bin_triangles(tris, bounds);
         const NodeBins& bins = chunked.total;
-        if (isolate) {
-            if (auto split = split_large(tri_begin, tri_end, array, bounds, bins.large)) {
-                return *split;
-            }
+        if (isolate && bins.large > 0 && bins.large <= tris.size() / 8) {
+            if (auto split = split_large(tri_begin, tri_end, array, bounds)) return *split;
         }
 
         // Sweep: cost of cutting before bin s = half-area x count on each side.

@@ -1,16 +1,19 @@
 #pragma once
-// Two-way splits in one pass (dacrt_split.h): each triangle goes to its side, by its
-// centroid against a plane (the midpoint split) or by size (isolating large
-// triangles), and both sides' bounds are gathered while the triangles are placed, so a node
-// costs one pass over its triangles where the binned split costs two. Large nodes place
-// fixed chunks in parallel after counting each chunk's sides; bounds are exact in any
-// order, so the result is that of one pass for any thread count.
+// Two-way splits in one pass (dacrt_split.h). split_by places each triangle on its side of
+// a plane through the centroids (the midpoint split) and gathers both sides' bounds on the
+// way, so a node costs one pass over its triangles where the binned split costs two; large
+// nodes place fixed chunks in parallel after counting each chunk's sides. split_off_in_place
+// moves a few triangles (a node's large ones) to the end of the node and writes nothing
+// else. Bounds are exact in any order, so every result is that of one pass for any thread
+// count.
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -108,27 +111,70 @@ struct SideSplit {
     NodeBounds left, right;
 };
 
-/// How many of `tris` satisfy `pred`, counted in parallel chunks when there are many.
-template <typename Pred>
-std::size_t count_triangles(std::span<const Triangle> tris, const Pred& pred) {
-    const auto count = [&](std::size_t begin, std::size_t end) {
-        std::size_t k = 0;
-        for (std::size_t i = begin; i < end; ++i) k += pred(tris[i]) ? 1 : 0;
-        return k;
+/// Moves the triangles that `goes_right` picks to the end of `tris`, in place, when there
+/// are between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
+/// triangle (in parallel chunks when there are many) and only the moved ones are written:
+/// isolating a node's few large triangles this way costs a read of the node, where split_by
+/// would write all of it to move a handful. The moves depend on the chunks' findings in
+/// chunk order only, so the result is the same for any thread count. Nothing is moved, and
+/// nothing returned, when none or too many go right.
+template <typename GoesRight>
+std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const GoesRight& goes_right,
+                                            std::size_t max_right) {
+    const std::size_t n = tris.size();
+    struct ChunkScan {
+        SideSplit sides;
+        std::size_t right_count = 0;
+        std::vector<std::size_t> right;  // the indices that go right (the first max_right)
     };
-    const std::size_t chunks = triangle_chunks(tris.size());
-    if (chunks <= 1) return count(0, tris.size());
-    std::vector<std::size_t> per_chunk(chunks);
-    parallel_for_index(
-        chunks,
-        [&](std::size_t c) {
-            const TriangleChunk chunk = triangle_chunk(c, tris.size());
-            per_chunk[c] = count(chunk.begin, chunk.end);
-        },
-        1);
-    std::size_t total = 0;
-    for (std::size_t k : per_chunk) total += k;
-    return total;
+    const auto scan = [&](std::size_t begin, std::size_t end, ChunkScan& out) {
+        SideAccumulator sides;
+        for (std::size_t i = begin; i < end; ++i) {
+            const bool to_right = goes_right(tris[i]);
+            sides.add(tris[i], !to_right);
+            if (to_right && ++out.right_count <= max_right) out.right.push_back(i);
+        }
+        const std::array<NodeBounds, 2> bounds = sides.finish();
+        out.sides = {end - begin - out.right_count, bounds[0], bounds[1]};
+    };
+    const std::size_t chunks = std::max<std::size_t>(triangle_chunks(n), 1);
+    std::vector<ChunkScan> scans(chunks);
+    if (chunks == 1) {
+        scan(0, n, scans[0]);
+    } else {
+        parallel_for_index(
+            chunks,
+            [&](std::size_t c) {
+                const TriangleChunk chunk = triangle_chunk(c, n);
+                scan(chunk.begin, chunk.end, scans[c]);
+            },
+            1);
+    }
+    SideSplit split{0, {}, {}};
+    for (const ChunkScan& s : scans) split.left_count += s.sides.left_count;
+    const std::size_t right_count = n - split.left_count;
+    if (right_count == 0 || right_count > max_right) return std::nullopt;
+    std::vector<std::size_t> right;  // ascending, since the chunks are in order
+    for (const ChunkScan& s : scans) {
+        split.left.extend(s.sides.left);
+        split.right.extend(s.sides.right);
+        right.insert(right.end(), s.right.begin(), s.right.end());
+    }
+
+    // Those already in the last right_count slots stay; each of the others trades places,
+    // in order, with a left one of those slots.
+    std::size_t mover = 0, settled = 0;
+    const std::size_t first_settled =
+        static_cast<std::size_t>(std::lower_bound(right.begin(), right.end(), split.left_count) -
+                                 right.begin());
+    for (std::size_t slot = split.left_count; slot < n; ++slot) {
+        if (first_settled + settled < right.size() && right[first_settled + settled] == slot) {
+            ++settled;
+            continue;
+        }
+        std::swap(tris[slot], tris[right[mover++]]);
+    }
+    return split;
 }
 
 /// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
