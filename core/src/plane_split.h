@@ -59,50 +59,35 @@ private:
     std::size_t lo_offset_;
 };
 
-/// Gathers the bounds of both sides, one triangle at a time, in SSE registers like
-/// BinAccumulator (and, like it, in four sets taken in turn, so that consecutive triangles
-/// of one side do not wait for each other's read-modify-write), with the largest extent of
-/// any one triangle.
+/// Gathers the bounds of both sides, one triangle at a time, in SSE registers, with the
+/// largest extent of any one triangle. add() branches on the side: the triangles of a node
+/// come in runs of one side (on the full dragon the side changes at 5% of the triangles, on
+/// the 11k-triangle one at 22%), and a side's bounds then stay in registers, where a
+/// branch-free form read and wrote them in memory (twice as slow per triangle in cache,
+/// measured).
 class SideAccumulator {
 public:
-    SideAccumulator() {
-        for (auto& set : sets_) {
-            for (SseSide& side : set) side = {SseBounds::empty(), _mm_setzero_ps()};
-        }
-    }
-
     void add(const Triangle& t, bool left) {
         // Lanes x, y, z; lane 3 (hi.x, or the id) is ignored.
         const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
         const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
-        SseSide& side = sets_[added_++ % kSets][left ? 0 : 1];
+        SseSide& side = left ? left_ : right_;
         side.bounds.extend(box_lo, box_hi, _mm_add_ps(box_lo, box_hi));
         side.largest = _mm_max_ps(side.largest, _mm_sub_ps(box_hi, box_lo));
     }
 
     /// The left side's bounds, then the right's.
     std::array<NodeBounds, 2> finish() const {
-        std::array<NodeBounds, 2> sides;
-        for (int s = 0; s < 2; ++s) {
-            SseSide merged = sets_[0][s];
-            for (std::size_t set = 1; set < kSets; ++set) {
-                merged.bounds.extend(sets_[set][s].bounds);
-                merged.largest = _mm_max_ps(merged.largest, sets_[set][s].largest);
-            }
-            sides[s] = merged.bounds.node_bounds(to_vec3(merged.largest));
-        }
-        return sides;
+        return {left_.bounds.node_bounds(to_vec3(left_.largest)),
+                right_.bounds.node_bounds(to_vec3(right_.largest))};
     }
 
 private:
-    static constexpr std::size_t kSets = 4;
     struct SseSide {
-        SseBounds bounds;
-        __m128 largest;
+        SseBounds bounds = SseBounds::empty();
+        __m128 largest = _mm_setzero_ps();
     };
-
-    SseSide sets_[kSets][2];
-    std::size_t added_ = 0;
+    SseSide left_, right_;
 };
 
 /// How split_by divided a node's triangles.
@@ -178,22 +163,23 @@ std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const Goes
 }
 
 /// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
-/// and the others from out[right - 1] down, in their order, with no branch per triangle (a
-/// partition that branches mispredicts about every other triangle), calling
-/// seen(triangle, goes_left) for each. Returns how many went left.
+/// and the others from out[right - 1] down, in their order, calling seen(triangle,
+/// goes_left) for each. Returns how many went left. It branches on the side, like
+/// SideAccumulator, for the same reason: the sides come in runs.
 template <typename GoesLeft, typename Seen>
 std::size_t place_sides(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
                         const GoesLeft& goes_left, Triangle* out, std::size_t left,
                         std::size_t right, Seen&& seen) {
     const std::size_t left_begin = left;
     for (std::size_t i = begin; i < end; ++i) {
-        const bool to_left = goes_left(tris[i]);
-        // The slot by arithmetic: written as a choice, GCC 12 branches on it.
-        const std::size_t go_left = to_left ? 1 : 0;
-        right -= 1 - go_left;
-        out[right + (left - right) * go_left] = tris[i];
-        left += go_left;
-        seen(tris[i], to_left);
+        const Triangle& t = tris[i];
+        if (goes_left(t)) {
+            out[left++] = t;
+            seen(t, true);
+        } else {
+            out[--right] = t;
+            seen(t, false);
+        }
     }
     return left - left_begin;
 }
