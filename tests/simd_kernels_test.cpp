@@ -34,7 +34,16 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
         if (!isa_supported(isa)) continue;
         ++isas_tested;
         const simd::LeafKernel kernel = simd::kernels(isa).leaf;
+        // Up to 40 triangles, and across the leaf's batches of simd::kLeafBatch.
+        std::vector<std::size_t> counts;
         for (std::size_t count = 1; count <= 40; count += (count < 20 ? 1 : 7)) {
+            counts.push_back(count);
+        }
+        for (std::size_t count : {simd::kLeafBatch - 1, simd::kLeafBatch, simd::kLeafBatch + 1,
+                                   3 * simd::kLeafBatch + 5}) {
+            counts.push_back(count);
+        }
+        for (std::size_t count : counts) {
             FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
             if (count > 2) flat.full[1] = flat.full[0];  // an exact duplicate: the tie rule
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {

@@ -1,12 +1,14 @@
 #pragma once
 // The leaf's all-pairs test, written once against a vector type V (VFloat1/4/8/16): W rays
-// of the stream in the lanes, one triangle at a time broadcast to all of them. Per lane it
+// of the stream in the lanes, one triangle at a time broadcast to all of them, from a batch
+// of the triangles' data copied together first (kLeafBatch). Per lane it
 // performs exactly the float operations of intersect_moller_trumbore (moller_trumbore.h), in
 // the same order, and the tie rule of ray.h; u and v are not needed here (the tracer
 // recomputes them for the winner). The last block's lanes past the stream's end compute on
 // whatever the slack holds and are stored only into the slack of `best`. Include it only
 // after the vector type, inside the target region of its ISA.
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 
@@ -14,11 +16,15 @@
 
 namespace glint::simd {
 
-/// How many triangles ahead the leaf asks for a triangle's data: a leaf's triangles are
-/// contiguous, but their FullTriangle records (found by id) are scattered, and waiting for
-/// them was half the leaf's time on the full dragon (4, 8 and 16 ahead measured; 8 was
-/// 6-10% faster there, and no slower where the triangles fit in cache).
-inline constexpr std::size_t kLeafPrefetchAhead = 8;
+/// What the leaf reads of one triangle (FullTriangle's v0 and e1, e2, ng), copied kLeafBatch
+/// at a time.
+struct LeafTriangle {
+    Vec3 v0, e1, e2, ng;
+};
+
+/// How many triangles ahead the copy asks for a triangle's data (8, 16, 24 and 32 measured
+/// on the full dragon; 16 was best, by 2-5%).
+inline constexpr std::size_t kLeafPrefetchAhead = 16;
 
 /// The bytes the leaf reads of a triangle, from v0 at its start to the end of ng: two or
 /// three cache lines.
@@ -29,9 +35,11 @@ inline void prefetch_for_leaf(const FullTriangle& tri) {
     __builtin_prefetch(p + offsetof(FullTriangle, ng) + sizeof(Vec3) - 1);
 }
 
+// Every ray of `rays` against the triangles of one batch: batch[k] holds the data of
+// triangles[k].
 template <typename V>
-void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
-                         const FullTriangle* full, LeafBest best) {
+void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
+                     std::span<const Triangle> triangles, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     constexpr unsigned kAllLanes = (1u << W) - 1;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity);
@@ -43,11 +51,7 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
         const V near = load(RayField::tnear);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
         for (std::size_t k = 0; k < triangles.size(); ++k) {
-            const Triangle& triangle = triangles[k];
-            if (k + kLeafPrefetchAhead < triangles.size()) {
-                prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
-            }
-            const FullTriangle& tri = full[triangle.id];
+            const LeafTriangle& tri = batch[k];
             // s = o - v0; c = s x d
             const V sx = ox - V::broadcast(tri.v0.x), sy = oy - V::broadcast(tri.v0.y),
                     sz = oz - V::broadcast(tri.v0.z);
@@ -69,7 +73,7 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
                                          mask_and(v >= zero, u + v <= abs_det));
             if ((V::bits(inside) & valid) == 0) continue;
             const V t_hit = t / abs_det + zero;  // + 0 turns -0 into +0, as in the scalar test
-            const V id = V::broadcast(std::bit_cast<float>(triangle.id));
+            const V id = V::broadcast(std::bit_cast<float>(triangles[k].id));
             const auto closer = mask_or(t_hit < best_t, mask_and(t_hit == best_t, id_less(id, best_prim)));
             const auto hit = mask_and(mask_and(inside, closer), mask_and(t_hit >= near, t_hit < inf));
             best_t = select(hit, t_hit, best_t);
@@ -77,6 +81,23 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
         }
         best_t.store(best.t + base);
         best_prim.store(best.prim + base);
+    }
+}
+
+template <typename V>
+void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
+                         const FullTriangle* full, LeafBest best) {
+    LeafTriangle batch[kLeafBatch];
+    for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
+        const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
+        for (std::size_t k = first; k < first + count; ++k) {
+            if (k + kLeafPrefetchAhead < triangles.size()) {
+                prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
+            }
+            const FullTriangle& tri = full[triangles[k].id];
+            batch[k - first] = {tri.v0, tri.e1, tri.e2, tri.ng};
+        }
+        intersect_batch<V>(rays, batch, triangles.subspan(first, count), best);
     }
 }
 
