@@ -193,7 +193,8 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
         const FullTriangle& t = s.flat.full[tris[i % kTriangles].id];
         Ray r;
         r.origin = {0.5f, 1.5f, 3.0f};
-        r.direction = (t.centroid - r.origin) + t.e1 * (0.001f * float(i % 7));
+        const Vec3 centroid = (t.v0 + t.v1 + t.v2) * (1.0f / 3.0f);
+        r.direction = (centroid - r.origin) + t.e1 * (0.001f * float(i % 7));
         simd::store_ray(stream, i, r, static_cast<std::uint32_t>(i));
     }
     std::vector<float> best_t(kRays + simd::kMaxLanes), best_prim(best_t.size());

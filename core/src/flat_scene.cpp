@@ -38,7 +38,6 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
     t.uv0 = uv0;
     t.uv1 = uv1;
     t.uv2 = uv2;
-    t.centroid = (v0 + v1 + v2) * (1.0f / 3.0f);
     t.material = material;
     return t;
 }

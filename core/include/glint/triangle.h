@@ -26,7 +26,6 @@ struct FullTriangle {
     Vec3 ng;             // e1 x e2, unnormalised geometric normal; zero for zero-area triangles
     Vec3 n0, n1, n2;     // world-space vertex normals (unit length)
     Vec2 uv0, uv1, uv2;  // texture coordinates
-    Vec3 centroid;       // (v0 + v1 + v2) / 3
     std::uint32_t material = 0;
 };
 
