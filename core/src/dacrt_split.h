@@ -125,7 +125,7 @@ private:
     }
 
     // One pass places the triangles by the midpoint of the centroids' longest axis and finds
-    // both sides' bounds (splitting off the large triangles first only where there may be some).
+    // both sides' bounds (after splitting off the large triangles, where there may be some).
     Split split_midpoint(std::size_t tri_begin, std::size_t tri_end, int array,
                          const NodeBounds& bounds, bool isolate) {
         if (isolate && may_hold_large(bounds)) {

@@ -62,9 +62,9 @@ private:
 /// Gathers the bounds of both sides, one triangle at a time, in SSE registers, with the
 /// largest extent of any one triangle. add() branches on the side: the triangles of a node
 /// come in runs of one side (on the full dragon the side changes at 5% of the triangles, on
-/// the 11k-triangle one at 22%), and a side's bounds then stay in registers, where a
-/// branch-free form read and wrote them in memory (twice as slow per triangle in cache,
-/// measured).
+/// the 11k-triangle one at 22%), and each side's bounds then stay in registers. The
+/// branch-free form before it (the bounds in four sets in memory, the slot by arithmetic)
+/// took 3.0 ns a triangle in cache where this takes 0.85 (split_by alone, one thread).
 class SideAccumulator {
 public:
     void add(const Triangle& t, bool left) {

@@ -1,12 +1,12 @@
 #pragma once
 // The leaf's all-pairs test, written once against a vector type V (VFloat1/4/8/16): W rays
 // of the stream in the lanes, one triangle at a time broadcast to all of them, from a batch
-// of the triangles' data copied together first (kLeafBatch). Per lane it
-// performs exactly the float operations of intersect_moller_trumbore (moller_trumbore.h), in
-// the same order, and the tie rule of ray.h; u and v are not needed here (the tracer
-// recomputes them for the winner). The last block's lanes past the stream's end compute on
-// whatever the slack holds and are stored only into the slack of `best`. Include it only
-// after the vector type, inside the target region of its ISA.
+// of the triangles' data copied together first (kLeafBatch). Per lane it performs exactly
+// the float operations of intersect_moller_trumbore (moller_trumbore.h), in the same order,
+// and the tie rule of ray.h; u and v are not needed here (the tracer recomputes them for
+// the winner). The last block's lanes past the stream's end compute on whatever the slack
+// holds and are stored only into the slack of `best`. Include it only after the vector
+// type, inside the target region of its ISA.
 
 #include <algorithm>
 #include <bit>
@@ -22,8 +22,8 @@ struct LeafTriangle {
     Vec3 v0, e1, e2, ng;
 };
 
-/// How many triangles ahead the copy asks for a triangle's data (8, 16, 24 and 32 measured
-/// on the full dragon; 16 was best, by 2-5%).
+/// How many triangles ahead the copy asks for a triangle's data (8 to 32 measured on the
+/// full dragon, within a few percent of each other; 16 was best in most runs).
 inline constexpr std::size_t kLeafPrefetchAhead = 16;
 
 /// The bytes the leaf reads of a triangle, from v0 at its start to the end of ng: two or
