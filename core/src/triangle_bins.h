@@ -48,7 +48,7 @@ struct LargeTest {
     }
 };
 
-/// Whether any of a node's triangles may be large, so that counting them could pay.
+/// Whether any of a node's triangles may be large, so that looking for them could pay.
 inline bool may_hold_large(const NodeBounds& bounds) {
     const LargeTest is_large(bounds);
     return bounds.largest[is_large.axis] > is_large.half;
