@@ -121,7 +121,7 @@ void BM_Flatten(benchmark::State& state, std::string scene_name) {
     arena.execute([&] { flatten(s.scene, flat); });  // untimed warm-up: first-touch page faults
     for (auto _ : state) {
         arena.execute([&] { flatten(s.scene, flat); });
-        benchmark::DoNotOptimize(flat.full.data());
+        benchmark::DoNotOptimize(flat.intersect.data());
     }
     state.counters["triangles"] = static_cast<double>(flat.size());
 }
@@ -190,7 +190,7 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
     simd::RayStreamStorage storage;
     const simd::RayStream stream = storage.view(kRays);
     for (std::size_t i = 0; i < kRays; ++i) {
-        const FullTriangle& t = s.flat.full[tris[i % kTriangles].id];
+        const FullTriangle t = s.flat.full(tris[i % kTriangles].id);
         Ray r;
         r.origin = {0.5f, 1.5f, 3.0f};
         const Vec3 centroid = (t.v0 + t.v1 + t.v2) * (1.0f / 3.0f);
@@ -202,7 +202,7 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
     for (auto _ : state) {
         std::fill(best_t.begin(), best_t.end(), kInfinity);
         std::fill(best_prim.begin(), best_prim.end(), std::bit_cast<float>(kMissPrim));
-        kernel(stream, tris, s.flat.full.data(), {best_t.data(), best_prim.data()});
+        kernel(stream, tris, s.flat.intersect.data(), {best_t.data(), best_prim.data()});
         benchmark::DoNotOptimize(best_prim.data());
     }
     state.counters["pairs_per_s"] = benchmark::Counter(

@@ -1,5 +1,6 @@
 #include "embree_peer.h"
 
+#include <array>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -44,8 +45,7 @@ EmbreeScene::~EmbreeScene() {
 
 void EmbreeScene::update(const FlatScene& flat) {
     tbb::parallel_for(std::size_t{0}, flat.size(), [&](std::size_t i) {
-        const FullTriangle& t = flat.full[i];
-        const Vec3 v[3] = {t.v0, t.v1, t.v2};
+        const std::array<Vec3, 3> v = flat.vertices(static_cast<std::uint32_t>(i));
         for (int k = 0; k < 3; ++k) {
             vertices_[9 * i + 3 * k + 0] = v[k].x;
             vertices_[9 * i + 3 * k + 1] = v[k].y;

@@ -53,16 +53,16 @@ TEST(DragonRoom, MatchesItsDefinition) {
         std::size_t idx[3];
         in >> n >> idx[0] >> idx[1] >> idx[2];
         ASSERT_EQ(n, 3);
-        const Vec3 got[3] = {flat.full[f].v0, flat.full[f].v1, flat.full[f].v2};
+        const std::array<Vec3, 3> got = flat.vertices(static_cast<std::uint32_t>(f));
         for (int k = 0; k < 3; ++k) {
             const Vec3 want = expected(idx[k]);
             mismatches += (got[k].x != want.x || got[k].y != want.y || got[k].z != want.z) ? 1 : 0;
         }
     }
     EXPECT_EQ(mismatches, 0u);
-    EXPECT_EQ(flat.full[11102].v0.x, -4.0f);  // the room follows the dragon: floor (0,3,2)
-    EXPECT_EQ(flat.full[11102].v1.z, 4.0f);
-    EXPECT_GT(flat.materials[flat.full[0].material].reflectivity, 0.0f);
+    EXPECT_EQ(flat.full(11102).v0.x, -4.0f);  // the room follows the dragon: floor (0,3,2)
+    EXPECT_EQ(flat.full(11102).v1.z, 4.0f);
+    EXPECT_GT(flat.materials[flat.full(0).material].reflectivity, 0.0f);
 
     const Camera& cam = scene.camera;
     EXPECT_EQ(cam.width, 1280);
@@ -87,7 +87,8 @@ TEST(DragonRoom, MillionRandomRaysOnTheFullDragon) {
     const auto hits = read_hits(dir / "m.hits");
     ASSERT_EQ(hits.size(), rays.size());
 
-    const FlatScene flat = testing::flat_of(load_scene("dragon-room:1"));
+    const Scene scene = load_scene("dragon-room:1");
+    const FlatScene flat = testing::flat_of(scene);
     std::size_t dragon_hits = 0;
     for (std::size_t i = 0; i < rays.size(); i += 2500) {  // 400 rays
         const Hit expected = trace_oracle_one(flat, rays[i]);

@@ -5,8 +5,11 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
+
+#include <tbb/task_arena.h>
 
 #include "glint/builtin_scenes.h"
 #include "glint/camera_matrices.h"
@@ -189,7 +192,7 @@ TEST(Bounces, NextBounceKeepsPixelAndSurfaceOfReflectiveHitsOnly) {
     next_bounce_rays(flat, primary, hits, next);
     std::size_t reflective = 0;
     for (std::size_t i = 0; i < hits.size(); ++i) {
-        if (hits[i].is_hit() && flat.materials[flat.full[hits[i].prim].material].reflectivity > 0) {
+        if (hits[i].is_hit() && flat.materials[flat.material(hits[i].prim)].reflectivity > 0) {
             const Ray& r = next.rays[reflective];
             EXPECT_EQ(r.id, primary.rays[i].id);
             EXPECT_EQ(next.surface_points[reflective].x, primary.surface_points[i].x);
@@ -207,7 +210,7 @@ TEST(DrawRayPacking, GroupsHitsByMaterialInRayOrderAndSkipsMisses) {
     const Scene scene = make_default_scene();
     const FlatScene flat = testing::flat_of(scene);
     RayBatch batch;
-    batch.rays = testing::random_rays(5000, 11, 3.5f);
+    batch.rays = testing::random_rays(3 * kPackChunk + 5, 11, 3.5f);  // several chunks
     for (std::size_t i = 0; i < batch.rays.size(); ++i) {
         batch.surface_points.push_back({static_cast<float>(i), 0, 0});  // tags the ray
     }
@@ -215,6 +218,14 @@ TEST(DrawRayPacking, GroupsHitsByMaterialInRayOrderAndSkipsMisses) {
     trace_oracle(flat, batch.rays, hits);
     DrawRayBatch out;
     pack_draw_rays(flat, batch, hits, out);
+    for (int threads : {1, 3}) {  // the chunks' schedule changes nothing
+        DrawRayBatch again;
+        tbb::task_arena(threads).execute([&] { pack_draw_rays(flat, batch, hits, again); });
+        ASSERT_EQ(again.records.size(), out.records.size());
+        EXPECT_EQ(std::memcmp(again.records.data(), out.records.data(),
+                              out.records.size() * sizeof(DrawRay)), 0) << threads << " threads";
+        ASSERT_EQ(again.ranges.size(), out.ranges.size());
+    }
 
     std::size_t hit_count = 0;
     for (const Hit& h : hits) hit_count += h.is_hit() ? 1 : 0;
@@ -234,7 +245,7 @@ TEST(DrawRayPacking, GroupsHitsByMaterialInRayOrderAndSkipsMisses) {
             const DrawRay& d = out.records[k];
             const auto i = static_cast<std::size_t>(d.origin.x);
             ASSERT_TRUE(hits[i].is_hit());
-            const FullTriangle& tri = flat.full[hits[i].prim];
+            const FullTriangle tri = flat.full(hits[i].prim);
             EXPECT_EQ(tri.material, range.material);
             EXPECT_GT(d.origin.x, last_tag);  // ray order within a material
             last_tag = d.origin.x;

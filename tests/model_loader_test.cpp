@@ -87,12 +87,6 @@ std::string replaced(const std::string& text, const std::string& from, const std
     return text.substr(0, at) + to + text.substr(at + from.size());
 }
 
-FlatScene flat_of(const Scene& scene) {
-    FlatScene flat;
-    flatten(scene, flat);
-    return flat;
-}
-
 std::string load_error(const std::filesystem::path& path) {
     try {
         load_model(path);
@@ -106,20 +100,21 @@ TEST(ModelLoader, AsciiPlyKeepsFaceOrderAndGetsSmoothNormals) {
     const auto dir = testing::fresh_temp_dir("ply");
     testing::write_text(dir / "four.ply", kAsciiPly);
     const Scene scene = load_model(dir / "four.ply");
-    const FlatScene flat = flat_of(scene);
+    const FlatScene flat = testing::flat_of(scene);
     ASSERT_EQ(flat.size(), 4u);
     for (std::uint32_t i = 0; i < 4; ++i) {
-        EXPECT_EQ(flat.full[i].v0.z, float(i)) << "triangle ids follow the file's face order";
-        EXPECT_NEAR(std::fabs(flat.full[i].n0.z), 1.0f, 1e-6f) << "normals computed";
+        EXPECT_EQ(flat.full(i).v0.z, float(i)) << "triangle ids follow the file's face order";
+        EXPECT_NEAR(std::fabs(flat.full(i).n0.z), 1.0f, 1e-6f) << "normals computed";
     }
 }
 
 TEST(ModelLoader, BinaryPly) {
     const auto dir = testing::fresh_temp_dir("binply");
     write_bytes(dir / "b.ply", binary_ply(30, 10));
-    const FlatScene flat = flat_of(load_model(dir / "b.ply"));
+    const Scene scene = load_model(dir / "b.ply");
+    const FlatScene flat = testing::flat_of(scene);
     ASSERT_EQ(flat.size(), 10u);
-    for (std::uint32_t i = 0; i < 10; ++i) EXPECT_EQ(flat.full[i].v0.z, float(i));
+    for (std::uint32_t i = 0; i < 10; ++i) EXPECT_EQ(flat.full(i).v0.z, float(i));
 }
 
 TEST(ModelLoader, ObjWithQuadsIsFannedInOrder) {
@@ -127,21 +122,22 @@ TEST(ModelLoader, ObjWithQuadsIsFannedInOrder) {
     testing::write_text(dir / "q.obj",
                         "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
                         "vn 0 0 1\nf 1//1 2//1 3//1 4//1\nf 5//1 6//1 7//1\n");
-    const FlatScene flat = flat_of(load_model(dir / "q.obj"));
+    const Scene scene = load_model(dir / "q.obj");
+    const FlatScene flat = testing::flat_of(scene);
     ASSERT_EQ(flat.size(), 3u);  // the quad becomes two triangles, then the triangle
-    EXPECT_EQ(flat.full[0].v0.z, 0.0f);
-    EXPECT_EQ(flat.full[1].v0.z, 0.0f);
-    EXPECT_EQ(flat.full[2].v0.z, 1.0f);
+    EXPECT_EQ(flat.full(0).v0.z, 0.0f);
+    EXPECT_EQ(flat.full(1).v0.z, 0.0f);
+    EXPECT_EQ(flat.full(2).v0.z, 1.0f);
 }
 
 TEST(ModelLoader, GltfAppliesNodeTransforms) {
     const auto dir = testing::fresh_temp_dir("gltf");
     testing::write_text(dir / "t.gltf", gltf_two_triangles());
     const Scene scene = load_model(dir / "t.gltf");
-    const FlatScene flat = flat_of(scene);
+    const FlatScene flat = testing::flat_of(scene);
     ASSERT_EQ(flat.size(), 2u);
-    EXPECT_FLOAT_EQ(flat.full[0].v0.z, 5.0f);
-    EXPECT_FLOAT_EQ(flat.full[1].v0.z, 6.0f);
+    EXPECT_FLOAT_EQ(flat.full(0).v0.z, 5.0f);
+    EXPECT_FLOAT_EQ(flat.full(1).v0.z, 6.0f);
 }
 
 TEST(ModelLoader, BadFilesAreErrorsNotCrashes) {

@@ -128,7 +128,7 @@ TEST(GBuffer, HoldsViewSpaceNormalsPositionsAndTheReflectivityBit) {
         if (reference.silhouette[i] || !hits[i].is_hit()) continue;
         const std::size_t x = i % 320, y = 179 - i / 320;  // GL rows run bottom-up
         const std::size_t g = y * 320 + x;
-        const FullTriangle& tri = flat.full[hits[i].prim];
+        const FullTriangle tri = flat.full(hits[i].prim);
         const Vec3 n = to_view(face_toward(hit_normal(tri, hits[i]), rays[i].direction));
         for (int a = 0; a < 3; ++a) {
             EXPECT_NEAR(normals[4 * g + a] / 65535.0f * 2 - 1, n[a], 0.02f) << "pixel " << i;

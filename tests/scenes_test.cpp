@@ -36,7 +36,7 @@ TEST(Room, TwelveTrianglesInTheDefinedOrder) {
     const int order[12][3] = {{0, 3, 2}, {0, 2, 1}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
                               {3, 7, 6}, {3, 6, 2}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}};
     for (int i = 0; i < 12; ++i) {
-        const FullTriangle& t = flat.full[i];
+        const FullTriangle t = flat.full(i);
         const Vec3 v[3] = {t.v0, t.v1, t.v2};
         for (int k = 0; k < 3; ++k) {
             EXPECT_EQ(v[k].x, c[order[i][k]].x) << "triangle " << i;

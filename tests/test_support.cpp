@@ -37,10 +37,9 @@ FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles) {
     FlatScene flat;
     flat.materials.push_back({});
     for (const auto& t : triangles) {
-        const auto id = static_cast<std::uint32_t>(flat.full.size());
-        flat.full.push_back(make_full_triangle(t[0], t[1], t[2], {0, 1, 0}, {0, 1, 0}, {0, 1, 0},
-                                               {}, {}, {}, 0));
-        flat.triangles.push_back(make_triangle(flat.full.back(), id));
+        const auto id = static_cast<std::uint32_t>(flat.intersect.size());
+        flat.intersect.push_back(make_intersect_triangle(t[0], t[1], t[2]));
+        flat.triangles.push_back(make_triangle(t[0], t[1], t[2], id));
     }
     return flat;
 }
@@ -108,7 +107,7 @@ std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint
     std::uniform_real_distribution<float> unit(-1.0f, 1.0f), u01(0.0f, 1.0f);
     std::vector<Ray> rays(count);
     for (std::size_t i = 0; i < count; ++i) {
-        const FullTriangle& t = scene.full[rng() % scene.full.size()];
+        const IntersectTriangle& t = scene.intersect[rng() % scene.size()];
         float a = u01(rng), b = u01(rng);
         if (a + b > 1) {
             a = 1 - a;
@@ -120,7 +119,7 @@ std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint
             case 2: a = b = 0; break;      // on vertex v0
             default: break;
         }
-        const Vec3 target = t.v0 * (1 - a - b) + t.v1 * a + t.v2 * b;
+        const Vec3 target = t.v0 + t.e1 * a + t.e2 * b;
         Ray& r = rays[i];
         r.origin = Vec3{unit(rng), unit(rng), unit(rng)} * 2.0f;
         r.direction = target - r.origin;

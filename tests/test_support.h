@@ -23,7 +23,8 @@ std::string to_string(SoupKind kind);
 /// A random soup of `count` triangles in roughly [-1, 1]^3, reproducible from `seed`.
 FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed);
 
-/// A FlatScene of explicit triangles (one material).
+/// A FlatScene of explicit triangles (one material), for the tracer alone: with no scene
+/// behind it, it has no shading attributes (FlatScene::full throws).
 FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles);
 
 /// Rays with origins in [-2, 2]^3 and random directions (a few axis-aligned ones and a few
@@ -42,6 +43,7 @@ std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint
 
 /// The scene flattened.
 FlatScene flat_of(const Scene& scene);
+FlatScene flat_of(const Scene&& scene) = delete;  // the FlatScene refers to the scene
 
 /// The DACRT reference equals the oracle bit for bit on the scene's camera rays (at 256x144),
 /// their reflection and diffuse rays, and random rays from inside the room; every camera and

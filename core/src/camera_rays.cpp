@@ -84,7 +84,7 @@ std::vector<Ray> secondary_rays(const FlatScene& scene, std::span<const Ray> pri
     for (std::size_t i = 0; i < primary.size() && i < hits.size(); ++i) {
         const Hit& hit = hits[i];
         if (!hit.is_hit()) continue;
-        const FullTriangle& tri = scene.full[hit.prim];
+        const FullTriangle tri = scene.full(hit.prim);
         if (!(scene.materials[tri.material].reflectivity > 0)) continue;
         Ray r;
         if (kind == SecondaryKind::reflect) {

@@ -265,7 +265,7 @@ private:
         float* const tfar = rays.fields[simd::tfar];
         std::copy_n(tfar, rays.size, best.t);
         std::fill_n(best.prim, rays.size, std::bit_cast<float>(kMissPrim));
-        kernels_.leaf(rays, triangles, scene_.full.data(), best);
+        kernels_.leaf(rays, triangles, scene_.intersect.data(), best);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;
@@ -337,7 +337,7 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         if (prim != kMissPrim) {
             best.t = rays[i].tfar;
             intersect_moller_trumbore(rays[i].origin, rays[i].direction, rays[i].tnear,
-                                      scene.full[prim], prim, best);
+                                      scene.intersect[prim], prim, best);
             assert(best.prim == prim && best.t == from_ordered_bits(std::uint32_t(key >> 32)));
         }
         hits[i] = best.is_hit() ? best : Hit{};

@@ -6,6 +6,7 @@
 #include "glint/camera_rays.h"
 #include "glint/half.h"
 #include "glint/shading.h"
+#include "task_sync.h"
 
 namespace glint {
 
@@ -41,30 +42,53 @@ Vec3 unpack_snorm10x3(std::uint32_t packed) {
 
 void pack_draw_rays(const FlatScene& scene, const RayBatch& batch, std::span<const Hit> hits,
                     DrawRayBatch& out) {
-    // Pass 1: count the hits of each material; pass 2: place each record at its slot.
-    std::vector<std::uint32_t> offsets(scene.materials.size() + 1, 0);
-    for (std::size_t i = 0; i < batch.rays.size(); ++i) {
-        if (hits[i].is_hit()) ++offsets[scene.full[hits[i].prim].material + 1];
-    }
+    // A counting sort in chunks of rays, in parallel: pass 1 counts each chunk's hits of each
+    // material, the offsets then give each (material, chunk) its slot in material order and
+    // ray order, and pass 2 writes each chunk's records. The result does not depend on how
+    // the chunks are scheduled. Pass 2 builds each hit's shading attributes from the scene
+    // (FlatScene::full), scattered reads worth spreading over the cores.
+    const std::size_t materials = scene.materials.size();
+    const std::size_t chunks = (batch.rays.size() + kPackChunk - 1) / kPackChunk;
+    const auto chunk_end = [&](std::size_t c) {
+        return std::min(batch.rays.size(), (c + 1) * kPackChunk);
+    };
+    std::vector<std::uint32_t> slots(chunks * materials, 0);  // [chunk][material]
+    parallel_for_index(chunks, [&](std::size_t c) {
+        std::uint32_t* counts = slots.data() + c * materials;
+        for (std::size_t i = c * kPackChunk; i < chunk_end(c); ++i) {
+            if (hits[i].is_hit()) ++counts[scene.material(hits[i].prim)];
+        }
+    }, 1);
     out.ranges.clear();
-    for (std::size_t m = 0; m < scene.materials.size(); ++m) {
-        const std::uint32_t count = offsets[m + 1];
-        offsets[m + 1] += offsets[m];
-        if (count > 0) out.ranges.push_back({static_cast<std::uint32_t>(m), offsets[m], count});
+    std::uint32_t total = 0;
+    for (std::size_t m = 0; m < materials; ++m) {
+        const std::uint32_t first = total;
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const std::uint32_t count = slots[c * materials + m];
+            slots[c * materials + m] = total;
+            total += count;
+        }
+        if (total > first) {
+            out.ranges.push_back({static_cast<std::uint32_t>(m), first, total - first});
+        }
     }
-    out.records.resize(offsets.back());
-    for (std::size_t i = 0; i < batch.rays.size(); ++i) {
-        const Hit& hit = hits[i];
-        if (!hit.is_hit()) continue;
-        const FullTriangle& tri = scene.full[hit.prim];
-        const Vec2 uv = hit_texcoord(tri, hit);
-        DrawRay& record = out.records[offsets[tri.material]++];
-        record.origin = batch.surface_points[i];
-        record.hit = hit_position(tri, hit);
-        record.normal = pack_snorm10x3(face_toward(hit_normal(tri, hit), batch.rays[i].direction));
-        record.texcoord = static_cast<std::uint32_t>(float_to_half(uv.x)) |
-                          static_cast<std::uint32_t>(float_to_half(uv.y)) << 16;
-    }
+    out.records.resize(total);
+    parallel_for_index(chunks, [&](std::size_t c) {
+        std::uint32_t* next = slots.data() + c * materials;
+        for (std::size_t i = c * kPackChunk; i < chunk_end(c); ++i) {
+            const Hit& hit = hits[i];
+            if (!hit.is_hit()) continue;
+            const FullTriangle tri = scene.full(hit.prim);
+            const Vec2 uv = hit_texcoord(tri, hit);
+            DrawRay& record = out.records[next[tri.material]++];
+            record.origin = batch.surface_points[i];
+            record.hit = hit_position(tri, hit);
+            record.normal =
+                pack_snorm10x3(face_toward(hit_normal(tri, hit), batch.rays[i].direction));
+            record.texcoord = static_cast<std::uint32_t>(float_to_half(uv.x)) |
+                              static_cast<std::uint32_t>(float_to_half(uv.y)) << 16;
+        }
+    }, 1);
 }
 
 }  // namespace glint

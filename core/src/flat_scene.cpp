@@ -1,5 +1,9 @@
 #include "glint/flat_scene.h"
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
 #include <Eigen/LU>
 
 #include "task_sync.h"
@@ -25,13 +29,14 @@ Vec3 transform_normal(const Eigen::Matrix3f& m, Vec3 n) {
 
 FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec3 n2, Vec2 uv0,
                                 Vec2 uv1, Vec2 uv2, std::uint32_t material) {
+    const IntersectTriangle hit = make_intersect_triangle(v0, v1, v2);
     FullTriangle t;
     t.v0 = v0;
     t.v1 = v1;
     t.v2 = v2;
-    t.e1 = v1 - v0;
-    t.e2 = v2 - v0;
-    t.ng = cross(t.e1, t.e2);
+    t.e1 = hit.e1;
+    t.e2 = hit.e2;
+    t.ng = hit.ng;
     t.n0 = n0;
     t.n1 = n1;
     t.n2 = n2;
@@ -42,52 +47,111 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
     return t;
 }
 
-Triangle make_triangle(const FullTriangle& full, std::uint32_t id) {
+IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2) {
+    const Vec3 e1 = v1 - v0, e2 = v2 - v0;
+    return {v0, e1, e2, cross(e1, e2)};
+}
+
+Triangle make_triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id) {
     Triangle t;
-    t.bounds.extend(full.v0);
-    t.bounds.extend(full.v1);
-    t.bounds.extend(full.v2);
+    t.bounds.extend(v0);
+    t.bounds.extend(v1);
+    t.bounds.extend(v2);
     t.id = id;
     return t;
 }
 
+// Where one triangle's attributes are: its mesh's face and the arrays it indexes.
+struct FlatScene::Corners {
+    const Mesh& mesh;
+    std::array<std::uint32_t, 3> face;
+    const Vec3* positions;  // world space
+    const Vec3* normals;
+    std::uint32_t material;
+};
+
+FlatScene::Corners FlatScene::corners(std::uint32_t id) const {
+    if (!scene || id >= size()) {
+        throw std::out_of_range("no instance holds triangle " + std::to_string(id));
+    }
+    const auto after = std::upper_bound(
+        instances.begin(), instances.end(), id,
+        [](std::uint32_t i, const FlatInstance& instance) { return i < instance.first_id; });
+    const auto k = static_cast<std::size_t>(after - instances.begin()) - 1;
+    const Mesh& mesh = scene->meshes[scene->instances[k].mesh];
+    const std::size_t offset = instances[k].world_offset;
+    const bool own = offset == FlatInstance::kOwnVertices;
+    const Vec3* positions = own ? mesh.positions.data() : world_vertices.data() + offset;
+    const Vec3* normals = own ? mesh.normals.data() : positions + mesh.positions.size();
+    return {mesh, mesh.faces[id - instances[k].first_id], positions, normals,
+            instances[k].material};
+}
+
+FullTriangle FlatScene::full(std::uint32_t id) const {
+    const Corners c = corners(id);
+    const auto [a, b, d] = c.face;
+    return make_full_triangle(c.positions[a], c.positions[b], c.positions[d], c.normals[a],
+                              c.normals[b], c.normals[d], c.mesh.texcoords[a],
+                              c.mesh.texcoords[b], c.mesh.texcoords[d], c.material);
+}
+
+std::array<Vec3, 3> FlatScene::vertices(std::uint32_t id) const {
+    const Corners c = corners(id);
+    return {c.positions[c.face[0]], c.positions[c.face[1]], c.positions[c.face[2]]};
+}
+
+std::uint32_t FlatScene::material(std::uint32_t id) const { return corners(id).material; }
+
 void flatten(const Scene& scene, FlatScene& out) {
     const std::size_t count = scene.triangle_count();
     out.triangles.resize(count);
-    out.full.resize(count);
+    out.intersect.resize(count);
     out.materials = scene.materials;
+    out.scene = &scene;
 
-    std::size_t base = 0;
-    for (const Instance& inst : scene.instances) {
+    // Where each instance's triangles and world-space vertices go, before any is written.
+    out.instances.resize(scene.instances.size());
+    std::size_t first_id = 0, world_size = 0;
+    for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+        const Instance& inst = scene.instances[k];
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        out.instances[k].first_id = static_cast<std::uint32_t>(first_id);
+        out.instances[k].material = inst.material;
+        out.instances[k].world_offset = FlatInstance::kOwnVertices;
+        if (!inst.transform.isIdentity(0.0f)) {
+            out.instances[k].world_offset = world_size;
+            world_size += 2 * mesh.positions.size();
+        }
+        first_id += mesh.faces.size();
+    }
+    if (out.world_vertices.size() < world_size) out.world_vertices.resize(world_size);
+
+    for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+        const Instance& inst = scene.instances[k];
         const Mesh& mesh = scene.meshes[inst.mesh];
         const Eigen::Matrix4f& m = inst.transform;
-        const bool identity = m.isIdentity(0.0f);
+        const std::size_t offset = out.instances[k].world_offset;
         const Vec3* positions = mesh.positions.data();
-        const Vec3* normals = mesh.normals.data();
-        if (!identity) {
+        if (offset != FlatInstance::kOwnVertices) {
             // Each vertex once (a mesh's vertices are shared by about six faces each); the
             // values are those a per-corner transform would give.
             const std::size_t n = mesh.positions.size();
-            if (out.world_vertices.size() < 2 * n) out.world_vertices.resize(2 * n);
-            Vec3* world = out.world_vertices.data();
+            Vec3* world = out.world_vertices.data() + offset;
             const Eigen::Matrix3f normal_matrix = m.topLeftCorner<3, 3>().inverse().transpose();
             parallel_for_index(n, [&](std::size_t v) {
                 world[v] = transform_point(m, mesh.positions[v]);
                 world[n + v] = transform_normal(normal_matrix, mesh.normals[v]);
             }, 4096);
             positions = world;
-            normals = world + n;
         }
+        const std::uint32_t base = out.instances[k].first_id;
         parallel_for_index(mesh.faces.size(), [&](std::size_t f) {
             const auto& face = mesh.faces[f];
             const auto id = static_cast<std::uint32_t>(base + f);
-            out.full[id] = make_full_triangle(
-                positions[face[0]], positions[face[1]], positions[face[2]], normals[face[0]],
-                normals[face[1]], normals[face[2]], mesh.texcoords[face[0]],
-                mesh.texcoords[face[1]], mesh.texcoords[face[2]], inst.material);
-            out.triangles[id] = make_triangle(out.full[id], id);
+            const Vec3 v0 = positions[face[0]], v1 = positions[face[1]], v2 = positions[face[2]];
+            out.intersect[id] = make_intersect_triangle(v0, v1, v2);
+            out.triangles[id] = make_triangle(v0, v1, v2, id);
         }, 4096);
-        base += mesh.faces.size();
     }
 }
 

@@ -12,9 +12,10 @@ Hit trace_oracle_one(const FlatScene& scene, const Ray& ray) {
     Hit best;
     if (!ray_is_traceable(ray)) return best;
     best.t = ray.tfar;
-    const auto n = static_cast<std::uint32_t>(scene.full.size());
+    const auto n = static_cast<std::uint32_t>(scene.size());
     for (std::uint32_t id = 0; id < n; ++id) {
-        intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear, scene.full[id], id, best);
+        intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear, scene.intersect[id], id,
+                                  best);
     }
     if (!best.is_hit()) best = Hit{};
     return best;

@@ -33,7 +33,7 @@ Level shade_level(const FlatScene& flat, const Scene& scene, const RayBatch& bat
         const std::uint32_t p = batch.rays[i].id;
         level.reached[p] = 1;
         if (!hits[i].is_hit()) continue;
-        const FullTriangle& tri = flat.full[hits[i].prim];
+        const FullTriangle tri = flat.full(hits[i].prim);
         const Material& material = flat.materials[tri.material];
         const Vec3 normal = face_toward(hit_normal(tri, hits[i]), batch.rays[i].direction);
         level.direct[p] =

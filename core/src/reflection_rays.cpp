@@ -50,7 +50,7 @@ void gbuffer_reflection_rays(const GBufferView& gbuffer, const Camera& camera,
 }
 
 Ray reflected_ray(const FlatScene& scene, const Ray& ray, const Hit& hit) {
-    const FullTriangle& tri = scene.full[hit.prim];
+    const FullTriangle tri = scene.full(hit.prim);
     const Vec3 d = ray.direction;
     Vec3 ng = normalize(tri.ng);
     if (dot(ng, d) > 0) ng = -ng;  // geometric normal on the incoming side
@@ -71,7 +71,7 @@ void next_bounce_rays(const FlatScene& scene, const RayBatch& batch, std::span<c
         const Hit& hit = hits[i];
         if (!hit.is_hit()) continue;
         // Written so that a NaN reflectivity counts as not reflective.
-        if (!(scene.materials[scene.full[hit.prim].material].reflectivity > 0)) continue;
+        if (!(scene.materials[scene.material(hit.prim)].reflectivity > 0)) continue;
         out.rays.push_back(reflected_ray(scene, batch.rays[i], hit));
         out.surface_points.push_back(batch.surface_points[i]);
     }

@@ -26,19 +26,22 @@ void SceneGeometry::upload(const FlatScene& scene) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles, 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t i = range.begin(); i < range.end(); ++i) {
-                              const FullTriangle& t = scene.full[i];
+                              const FullTriangle t = scene.full(static_cast<std::uint32_t>(i));
                               vertices_[3 * i + 0] = {t.v0, t.n0, t.uv0};
                               vertices_[3 * i + 1] = {t.v1, t.n1, t.uv1};
                               vertices_[3 * i + 2] = {t.v2, t.n2, t.uv2};
                           }
                       });
     runs_.clear();
-    for (std::size_t i = 0; i < triangles; ++i) {
-        const std::uint32_t material = scene.full[i].material;
-        if (runs_.empty() || runs_.back().material != material) {
-            runs_.push_back({material, static_cast<std::uint32_t>(3 * i), 0});
+    for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+        const FlatInstance& instance = scene.instances[k];
+        const std::size_t end =
+            k + 1 < scene.instances.size() ? scene.instances[k + 1].first_id : triangles;
+        if (end == instance.first_id) continue;
+        if (runs_.empty() || runs_.back().material != instance.material) {
+            runs_.push_back({instance.material, 3 * instance.first_id, 0});
         }
-        runs_.back().vertex_count += 3;
+        runs_.back().vertex_count += static_cast<std::uint32_t>(3 * (end - instance.first_id));
     }
 
     const auto bytes = static_cast<GLsizeiptr>(vertices_.size() * sizeof(SceneVertex));

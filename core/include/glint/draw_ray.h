@@ -2,6 +2,7 @@
 // Step 5 of the thesis's frame: traced hits become DrawRay records, one GL_POINTS vertex
 // each, grouped by the material they hit so that each material is one draw call.
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -36,8 +37,11 @@ struct DrawRayBatch {
     std::vector<MaterialRange> ranges; // ascending material, non-empty ranges only
 };
 
-/// Packs every hit of `batch` (misses are skipped). Deterministic: a counting sort by
-/// material that keeps the rays' order.
+/// Rays a task of pack_draw_rays handles.
+inline constexpr std::size_t kPackChunk = 4096;
+
+/// Packs every hit of `batch` (misses are skipped), in parallel. Deterministic: a counting
+/// sort by material that keeps the rays' order, whatever the thread count.
 void pack_draw_rays(const FlatScene& scene, const RayBatch& batch, std::span<const Hit> hits,
                     DrawRayBatch& out);
 

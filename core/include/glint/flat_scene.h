@@ -1,6 +1,9 @@
 #pragma once
 // The tracer's input, rebuilt from the scene every frame (nothing is cached between frames).
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "glint/scene.h"
@@ -8,25 +11,55 @@
 
 namespace glint {
 
+/// Where one instance's triangles sit in a FlatScene: ids from first_id up to the next
+/// instance's first_id.
+struct FlatInstance {
+    std::uint32_t first_id = 0;
+    std::uint32_t material = 0;
+    /// Offset of its world-space positions in FlatScene::world_vertices (its normals follow
+    /// them), or kOwnVertices when its transform is the identity and the mesh's are used.
+    std::size_t world_offset = 0;
+
+    static constexpr std::size_t kOwnVertices = ~std::size_t{0};
+};
+
 struct FlatScene {
-    std::vector<Triangle> triangles;  // compact records, triangles[i].id == i after flatten
-    std::vector<FullTriangle> full;   // indexed by triangle id
+    std::vector<Triangle> triangles;           // compact records; triangles[i].id == i
+    std::vector<IntersectTriangle> intersect;  // indexed by triangle id: what the leaves read
     std::vector<Material> materials;
 
-    /// flatten's scratch, kept so that a frame allocates nothing: an instance's vertices
-    /// (positions, then normals) in world space, each transformed once for all its faces.
+    /// The scene given to flatten, one record per scene instance, and each transformed
+    /// instance's world-space vertices (positions, then normals), each transformed once for
+    /// all its faces. full() reads them: the scene must outlive that use, unchanged.
+    const Scene* scene = nullptr;
+    std::vector<FlatInstance> instances;
     std::vector<Vec3> world_vertices;
 
-    std::size_t size() const { return full.size(); }
+    std::size_t size() const { return intersect.size(); }
+
+    /// Everything about triangle `id`, with the bits that flattening it whole would give.
+    /// Throws std::out_of_range for an id that no instance of the scene holds (a FlatScene
+    /// assembled without a scene holds none).
+    FullTriangle full(std::uint32_t id) const;
+    /// Its world-space corners v0, v1, v2 and its material alone (same exceptions).
+    std::array<Vec3, 3> vertices(std::uint32_t id) const;
+    std::uint32_t material(std::uint32_t id) const;
+
+private:
+    struct Corners;
+    Corners corners(std::uint32_t id) const;
 };
 
 /// Flattens `scene` into `out`, reusing its storage. Triangle ids follow instance order, then
-/// face order within each instance's mesh.
+/// face order within each instance's mesh. `out` refers to `scene` (FlatScene::full), so a
+/// temporary scene is refused.
 void flatten(const Scene& scene, FlatScene& out);
+void flatten(const Scene&& scene, FlatScene& out) = delete;
 
-/// Builds both records of one triangle from world-space attributes.
+/// Builds the records of one triangle from world-space attributes.
 FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec3 n2, Vec2 uv0,
                                 Vec2 uv1, Vec2 uv2, std::uint32_t material);
-Triangle make_triangle(const FullTriangle& full, std::uint32_t id);
+IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2);
+Triangle make_triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id);
 
 }  // namespace glint

@@ -15,7 +15,8 @@ namespace glint {
 /// Tests one ray against one triangle and, if it hits closer than `best` under the tie rule
 /// (see ray.h), stores the hit in `best`. Returns whether `best` changed.
 inline bool intersect_moller_trumbore(Vec3 origin, Vec3 direction, float tnear,
-                                      const FullTriangle& tri, std::uint32_t prim, Hit& best) {
+                                      const IntersectTriangle& tri, std::uint32_t prim,
+                                      Hit& best) {
     const Vec3 s = origin - tri.v0;
     const Vec3 c = cross(s, direction);
     const float det = -dot(direction, tri.ng);

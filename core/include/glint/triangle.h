@@ -1,6 +1,7 @@
 #pragma once
-// The two per-frame triangle arrays of the thesis (Figure 3): a compact one that the recursion
-// partitions, and a full one that leaves and shading read by id.
+// The per-frame triangle arrays of the thesis (Figure 3): a compact one that the recursion
+// partitions, and one that the leaves read by id. The thesis's full array also held the
+// shading attributes; Glint builds those per hit instead (FullTriangle, FlatScene::full).
 
 #include <cstdint>
 
@@ -18,6 +19,16 @@ struct Triangle {
     float centroid2(int axis) const { return bounds.lo[axis] + bounds.hi[axis]; }
 };
 static_assert(sizeof(Triangle) == 28, "Triangle: 24-byte box + 4-byte id");
+
+/// What the intersection test reads of one triangle: 48 bytes, by triangle id. Flattening
+/// writes only this and Triangle per frame; shading attributes stay in the scene until a hit
+/// asks for them (FlatScene::full).
+struct IntersectTriangle {
+    Vec3 v0;      // world-space vertex
+    Vec3 e1, e2;  // v1 - v0, v2 - v0
+    Vec3 ng;      // e1 x e2, unnormalised geometric normal; zero for zero-area triangles
+};
+static_assert(sizeof(IntersectTriangle) == 48, "IntersectTriangle: four packed Vec3");
 
 /// Everything needed to intersect and shade one triangle.
 struct FullTriangle {

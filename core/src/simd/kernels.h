@@ -46,20 +46,19 @@ struct LeafBest {
 };
 
 /// Tests every ray of `rays` against every triangle of `triangles` (their data read from
-/// `full` by id) and lowers each ray's best (t, prim) under the tie rule of ray.h, with
-/// exactly the arithmetic of intersect_moller_trumbore. The rays sit in the lanes; each
+/// `by_id` by triangle id) and lowers each ray's best (t, prim) under the tie rule of ray.h,
+/// with exactly the arithmetic of intersect_moller_trumbore. The rays sit in the lanes; each
 /// triangle is broadcast, so nothing is transposed.
 using LeafKernel = void (*)(const RayStream& rays, std::span<const Triangle> triangles,
-                            const FullTriangle* full, LeafBest best);
+                            const IntersectTriangle* by_id, LeafBest best);
 
 /// The leaf kernel copies its triangles' data, found by id, into an L1-resident buffer of
 /// this many (6 KB) before the rays' blocks test them. A leaf's triangles are contiguous, but
-/// their FullTriangle records are scattered: a loop that only copies keeps more of those
-/// reads in flight than the test, whose arithmetic fills the core's window, and each block
-/// then reads 48 contiguous bytes a triangle. On the full dragon's reflection rays at one
-/// thread the leaves' share of the frame went from 34% to 31.5% (frames of the two
-/// alternating in one process). The copy's wait for memory is still about 30% of the leaf's
-/// time there (perf).
+/// their records are scattered: a loop that only copies keeps more of those reads in flight
+/// than the test, whose arithmetic fills the core's window. On the full dragon's reflection
+/// rays at one thread the leaves' share of the frame went from 34% to 31.5% (frames of the
+/// two alternating in one process). The copy's wait for memory is still about 30% of the
+/// leaf's time there (perf).
 inline constexpr std::size_t kLeafBatch = 128;
 
 struct Kernels {

@@ -16,29 +16,21 @@
 
 namespace glint::simd {
 
-/// What the leaf reads of one triangle (FullTriangle's v0 and e1, e2, ng), copied kLeafBatch
-/// at a time.
-struct LeafTriangle {
-    Vec3 v0, e1, e2, ng;
-};
-
 /// How many triangles ahead the copy asks for a triangle's data (8 to 32 measured on the
 /// full dragon, within a few percent of each other; 16 was best in most runs).
 inline constexpr std::size_t kLeafPrefetchAhead = 16;
 
-/// The bytes the leaf reads of a triangle, from v0 at its start to the end of ng: two or
-/// three cache lines.
-inline void prefetch_for_leaf(const FullTriangle& tri) {
+/// A triangle's 48 bytes lie in one cache line or straddle two.
+inline void prefetch_for_leaf(const IntersectTriangle& tri) {
     const char* p = reinterpret_cast<const char*>(&tri);
     __builtin_prefetch(p);
-    __builtin_prefetch(p + offsetof(FullTriangle, e1));
-    __builtin_prefetch(p + offsetof(FullTriangle, ng) + sizeof(Vec3) - 1);
+    __builtin_prefetch(p + sizeof(IntersectTriangle) - 1);
 }
 
 // Every ray of `rays` against the triangles of one batch: batch[k] holds the data of
 // triangles[k].
 template <typename V>
-void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
+void intersect_batch(const RayStream& rays, const IntersectTriangle* batch,
                      std::span<const Triangle> triangles, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     constexpr unsigned kAllLanes = (1u << W) - 1;
@@ -51,7 +43,7 @@ void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
         const V near = load(RayField::tnear);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
         for (std::size_t k = 0; k < triangles.size(); ++k) {
-            const LeafTriangle& tri = batch[k];
+            const IntersectTriangle& tri = batch[k];
             // s = o - v0; c = s x d
             const V sx = ox - V::broadcast(tri.v0.x), sy = oy - V::broadcast(tri.v0.y),
                     sz = oz - V::broadcast(tri.v0.z);
@@ -86,16 +78,15 @@ void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
 
 template <typename V>
 void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
-                         const FullTriangle* full, LeafBest best) {
-    LeafTriangle batch[kLeafBatch];
+                         const IntersectTriangle* by_id, LeafBest best) {
+    IntersectTriangle batch[kLeafBatch];
     for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
         const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
         for (std::size_t k = first; k < first + count; ++k) {
             if (k + kLeafPrefetchAhead < triangles.size()) {
-                prefetch_for_leaf(full[triangles[k + kLeafPrefetchAhead].id]);
+                prefetch_for_leaf(by_id[triangles[k + kLeafPrefetchAhead].id]);
             }
-            const FullTriangle& tri = full[triangles[k].id];
-            batch[k - first] = {tri.v0, tri.e1, tri.e2, tri.ng};
+            batch[k - first] = by_id[triangles[k].id];
         }
         intersect_batch<V>(rays, batch, triangles.subspan(first, count), best);
     }
