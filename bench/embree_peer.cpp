@@ -1,6 +1,5 @@
 #include "embree_peer.h"
 
-#include <array>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -44,14 +43,20 @@ EmbreeScene::~EmbreeScene() {
 }
 
 void EmbreeScene::update(const FlatScene& flat) {
-    tbb::parallel_for(std::size_t{0}, flat.size(), [&](std::size_t i) {
-        const std::array<Vec3, 3> v = flat.vertices(static_cast<std::uint32_t>(i));
-        for (int k = 0; k < 3; ++k) {
-            vertices_[9 * i + 3 * k + 0] = v[k].x;
-            vertices_[9 * i + 3 * k + 1] = v[k].y;
-            vertices_[9 * i + 3 * k + 2] = v[k].z;
-        }
-    });
+    // Each instance's faces, from the world-space vertices that flattening transformed.
+    for (std::size_t instance = 0; instance < flat.instances.size(); ++instance) {
+        const Mesh& mesh = flat.scene->meshes[flat.scene->instances[instance].mesh];
+        const Vec3* positions = flat.world_positions(instance);
+        float* out = vertices_ + 9 * std::size_t{flat.instances[instance].first_id};
+        tbb::parallel_for(std::size_t{0}, mesh.faces.size(), [&](std::size_t f) {
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 v = positions[mesh.faces[f][k]];
+                out[9 * f + 3 * k + 0] = v.x;
+                out[9 * f + 3 * k + 1] = v.y;
+                out[9 * f + 3 * k + 2] = v.z;
+            }
+        });
+    }
     rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(geometry_);
     rtcCommitScene(scene_);

@@ -79,12 +79,23 @@ FlatScene::Corners FlatScene::corners(std::uint32_t id) const {
         [](std::uint32_t i, const FlatInstance& instance) { return i < instance.first_id; });
     const auto k = static_cast<std::size_t>(after - instances.begin()) - 1;
     const Mesh& mesh = scene->meshes[scene->instances[k].mesh];
-    const std::size_t offset = instances[k].world_offset;
-    const bool own = offset == FlatInstance::kOwnVertices;
-    const Vec3* positions = own ? mesh.positions.data() : world_vertices.data() + offset;
-    const Vec3* normals = own ? mesh.normals.data() : positions + mesh.positions.size();
-    return {mesh, mesh.faces[id - instances[k].first_id], positions, normals,
+    return {mesh, mesh.faces[id - instances[k].first_id], world_positions(k), world_normals(k),
             instances[k].material};
+}
+
+const Vec3* FlatScene::world_positions(std::size_t k) const {
+    const std::size_t offset = instances[k].world_offset;
+    if (offset == FlatInstance::kOwnVertices) {
+        return scene->meshes[scene->instances[k].mesh].positions.data();
+    }
+    return world_vertices.data() + offset;
+}
+
+const Vec3* FlatScene::world_normals(std::size_t k) const {
+    const Mesh& mesh = scene->meshes[scene->instances[k].mesh];
+    const std::size_t offset = instances[k].world_offset;
+    if (offset == FlatInstance::kOwnVertices) return mesh.normals.data();
+    return world_vertices.data() + offset + mesh.positions.size();
 }
 
 FullTriangle FlatScene::full(std::uint32_t id) const {

@@ -45,6 +45,11 @@ struct FlatScene {
     std::array<Vec3, 3> vertices(std::uint32_t id) const;
     std::uint32_t material(std::uint32_t id) const;
 
+    /// The world-space positions of instances[k]'s mesh's vertices, which its faces index
+    /// (normals: the same with world_normals).
+    const Vec3* world_positions(std::size_t k) const;
+    const Vec3* world_normals(std::size_t k) const;
+
 private:
     struct Corners;
     Corners corners(std::uint32_t id) const;
