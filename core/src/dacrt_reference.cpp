@@ -27,8 +27,8 @@ struct Recursion {
             const Ray& ray = rays[r];
             for (std::size_t i = tri_begin; i < tri_end; ++i) {
                 const std::uint32_t id = triangles[i].id;
-                intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear, scene.intersect[id],
-                                          id, best[r]);
+                intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear,
+                                          scene.intersect[id], id, best[r]);
             }
         }
     }
