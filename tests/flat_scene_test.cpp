@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <random>
@@ -34,8 +35,9 @@ Mesh random_mesh(std::size_t vertices, std::size_t faces, std::uint32_t seed) {
     return mesh;
 }
 
-// Two meshes under four instances: the identity, a rotation with a non-uniform scale and a
-// translation, a mesh with no faces, and a shear.
+// Three meshes, one without faces, under four instances: the identity, a rotation with a
+// non-uniform scale and a translation (of a mesh with faces, then of the empty one), and a
+// shear.
 Scene instanced_scene() {
     Scene scene;
     scene.meshes = {random_mesh(50, 80, 1), random_mesh(30, 40, 2), Mesh{}};
@@ -84,8 +86,8 @@ void expect_flattened(const Scene& scene, const FlatScene& flat) {
             for (int k = 0; k < 3; ++k) {
                 const Vec3 p = mesh.positions[face[k]], nn = mesh.normals[face[k]];
                 expect_near(v[k], to_vec(m * Eigen::Vector3f(p.x, p.y, p.z)), "vertex", id);
-                const Eigen::Vector3f want_normal = normal_matrix * Eigen::Vector3f(nn.x, nn.y, nn.z);
-                expect_near(n[k], to_vec(want_normal.normalized()), "normal", id);
+                const Eigen::Vector3f normal = normal_matrix * Eigen::Vector3f(nn.x, nn.y, nn.z);
+                expect_near(n[k], to_vec(normal.normalized()), "normal", id);
                 EXPECT_EQ(uv[k].x, mesh.texcoords[face[k]].x);
                 EXPECT_EQ(uv[k].y, mesh.texcoords[face[k]].y);
             }

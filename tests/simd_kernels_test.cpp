@@ -45,7 +45,8 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
         }
         for (std::size_t count : counts) {
             FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
-            if (count > 2) flat.intersect[1] = flat.intersect[0];  // an exact duplicate: the tie rule
+            // An exact duplicate: the tie rule.
+            if (count > 2) flat.intersect[1] = flat.intersect[0];
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
                 auto rays = testing::mixed_rays(flat, ray_count, 1000 * count + ray_count);
                 rays[0].origin.x = std::nanf("");
@@ -63,10 +64,12 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
                     if (!ray_is_traceable(rays[r])) continue;  // the tracer never sends these
                     for (std::uint32_t id = 0; id < count; ++id) {
                         intersect_moller_trumbore(rays[r].origin, rays[r].direction,
-                                                  rays[r].tnear, flat.intersect[id], id, expected[r]);
+                                                  rays[r].tnear, flat.intersect[id], id,
+                                                  expected[r]);
                     }
                 }
-                kernel(stream, flat.triangles, flat.intersect.data(), {best_t.data(), best_prim.data()});
+                kernel(stream, flat.triangles, flat.intersect.data(),
+                       {best_t.data(), best_prim.data()});
                 for (std::size_t r = 0; r < ray_count; ++r) {
                     ASSERT_EQ(std::bit_cast<std::uint32_t>(best_t[r]), std::bit_cast<std::uint32_t>(expected[r].t))
                         << to_string(isa) << ", " << count << " triangles, ray " << r << " of " << ray_count;
