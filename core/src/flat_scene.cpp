@@ -70,14 +70,18 @@ struct FlatScene::Corners {
     std::uint32_t material;
 };
 
-FlatScene::Corners FlatScene::corners(std::uint32_t id) const {
+std::size_t FlatScene::instance_of(std::uint32_t id) const {
     if (!scene || id >= size()) {
         throw std::out_of_range("no instance holds triangle " + std::to_string(id));
     }
     const auto after = std::upper_bound(
         instances.begin(), instances.end(), id,
         [](std::uint32_t i, const FlatInstance& instance) { return i < instance.first_id; });
-    const auto k = static_cast<std::size_t>(after - instances.begin()) - 1;
+    return static_cast<std::size_t>(after - instances.begin()) - 1;
+}
+
+FlatScene::Corners FlatScene::corners(std::uint32_t id) const {
+    const std::size_t k = instance_of(id);
     const Mesh& mesh = scene->meshes[scene->instances[k].mesh];
     return {mesh, mesh.faces[id - instances[k].first_id], world_positions(k), world_normals(k),
             instances[k].material};
@@ -111,7 +115,10 @@ std::array<Vec3, 3> FlatScene::vertices(std::uint32_t id) const {
     return {c.positions[c.face[0]], c.positions[c.face[1]], c.positions[c.face[2]]};
 }
 
-std::uint32_t FlatScene::material(std::uint32_t id) const { return corners(id).material; }
+// The instance alone: DrawRay packing asks this of every hit before it builds any.
+std::uint32_t FlatScene::material(std::uint32_t id) const {
+    return instances[instance_of(id)].material;
+}
 
 void flatten(const Scene& scene, FlatScene& out) {
     const std::size_t count = scene.triangle_count();

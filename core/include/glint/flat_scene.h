@@ -52,6 +52,7 @@ struct FlatScene {
 
 private:
     struct Corners;
+    std::size_t instance_of(std::uint32_t id) const;
     Corners corners(std::uint32_t id) const;
 };
 
