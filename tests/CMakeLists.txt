@@ -19,6 +19,7 @@ add_executable(glint_tests
     scenes_test.cpp
     tracer_oracle_test.cpp
     triangle_bins_test.cpp
+    triangle_grid_test.cpp
     side_split_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)

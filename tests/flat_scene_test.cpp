@@ -106,9 +106,14 @@ void expect_flattened(const Scene& scene, const FlatScene& flat) {
             Aabb box;
             for (const Vec3& corner : v) box.extend(corner);
             const Triangle& compact = flat.triangles[id];
+            const Triangle expected = flat.grid.triangle(v[0], v[1], v[2], id);
             EXPECT_EQ(compact.id, id);
-            EXPECT_TRUE(same_bits(compact.bounds.lo, box.lo) &&
-                        same_bits(compact.bounds.hi, box.hi));
+            EXPECT_TRUE(compact.lo == expected.lo && compact.hi == expected.hi);
+            const Aabb world = flat.grid.world_box(compact.grid_box());
+            EXPECT_TRUE(world.lo.x <= box.lo.x && world.lo.y <= box.lo.y &&
+                        world.lo.z <= box.lo.z && world.hi.x >= box.hi.x &&
+                        world.hi.y >= box.hi.y && world.hi.z >= box.hi.z)
+                << "the grid box of triangle " << id << " does not hold it";
             ++id;
         }
     }

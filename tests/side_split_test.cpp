@@ -175,10 +175,13 @@ TEST(SideSplit, LargestExtentTellsWhetherLargeTrianglesMayBePresent) {
         const float x = 0.1f * float(i);
         small.push_back({Vec3{x, 0, 0}, Vec3{x + 0.05f, 0, 0}, Vec3{x, 0.05f, 0.01f}});
     }
-    const NodeBounds only_small = bounds_of(testing::make_flat(small).triangles);
-    EXPECT_NEAR(only_small.largest.x, 0.05f, 1e-6f);
-    EXPECT_NEAR(only_small.largest.z, 0.01f, 1e-6f);
-    EXPECT_EQ(only_small.largest.y, 0.05f);
+    const FlatScene flat = testing::make_flat(small);
+    const NodeBounds only_small = bounds_of(flat.triangles);
+    // In grid steps, each side rounded outwards: at most two steps more than the world's.
+    const float step = flat.grid.step;
+    EXPECT_NEAR(only_small.largest.x * step, 0.05f + step, step);
+    EXPECT_NEAR(only_small.largest.y * step, 0.05f + step, step);
+    EXPECT_NEAR(only_small.largest.z * step, 0.01f + step, step);
     EXPECT_FALSE(may_hold_large(only_small));
 
     std::vector<std::array<Vec3, 3>> with_huge = small;

@@ -36,10 +36,15 @@ std::string to_string(SoupKind kind) {
 FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles) {
     FlatScene flat;
     flat.materials.push_back({});
+    Aabb box;
+    for (const auto& t : triangles) {
+        for (const Vec3& corner : t) box.extend(corner);
+    }
+    flat.grid = TriangleGrid::covering(box);
     for (const auto& t : triangles) {
         const auto id = static_cast<std::uint32_t>(flat.intersect.size());
         flat.intersect.push_back(make_intersect_triangle(t[0], t[1], t[2]));
-        flat.triangles.push_back(make_triangle(t[0], t[1], t[2], id));
+        flat.triangles.push_back(flat.grid.triangle(t[0], t[1], t[2], id));
     }
     return flat;
 }

@@ -205,8 +205,8 @@ public:
         const std::size_t far_end = left_first ? tri_end : tri_mid;
         const NodeBounds& near_bounds = left_first ? split.left : split.right;
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
-        const Aabb& near_box = near_bounds.box;
-        const Aabb& far_box = far_bounds.box;
+        const Aabb near_box = scene_.grid.world_box(near_bounds.box);
+        const Aabb far_box = scene_.grid.world_box(far_bounds.box);
 
         const bool spawn = may_spawn && depth < options_.parallel_max_depth &&
                            rays.size >= options_.parallel_min_rays &&

@@ -57,7 +57,7 @@ struct Recursion {
         // count halves at every level, so the depth is at most log2(triangles).
         Aabb centroid_bounds;
         for (std::size_t i = tri_begin; i < tri_end; ++i) {
-            const Aabb& b = triangles[i].bounds;
+            const Aabb b = triangles[i].grid_box();
             centroid_bounds.extend(b.lo + b.hi);
         }
         const int axis = centroid_bounds.longest_axis();
@@ -68,9 +68,11 @@ struct Recursion {
                          [axis](const Triangle& a, const Triangle& b) {
                              return a.centroid2(axis) < b.centroid2(axis);
                          });
-        Aabb left_box, right_box;
-        for (std::size_t i = tri_begin; i < tri_mid; ++i) left_box.extend(triangles[i].bounds);
-        for (std::size_t i = tri_mid; i < tri_end; ++i) right_box.extend(triangles[i].bounds);
+        Aabb left_steps, right_steps;
+        for (std::size_t i = tri_begin; i < tri_mid; ++i) left_steps.extend(triangles[i].grid_box());
+        for (std::size_t i = tri_mid; i < tri_end; ++i) right_steps.extend(triangles[i].grid_box());
+        const Aabb left_box = scene.grid.world_box(left_steps);
+        const Aabb right_box = scene.grid.world_box(right_steps);
 
         // Near child first, by the majority of the rays' directions along the split axis.
         std::size_t positive = 0;

@@ -20,9 +20,10 @@ namespace glint {
 inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
     NodeBounds b;
     for (const Triangle& t : triangles) {
-        b.box.extend(t.bounds);
-        b.centroids.extend(t.bounds.lo + t.bounds.hi);
-        b.largest = max(b.largest, t.bounds.extent());
+        const Aabb box = t.grid_box();
+        b.box.extend(box);
+        b.centroids.extend(box.lo + box.hi);
+        b.largest = max(b.largest, box.extent());
     }
     return b;
 }

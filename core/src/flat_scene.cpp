@@ -25,6 +25,20 @@ Vec3 transform_normal(const Eigen::Matrix3f& m, Vec3 n) {
                       m(2, 0) * n.x + m(2, 1) * n.y + m(2, 2) * n.z});
 }
 
+// The box of n points, in parallel chunks (a min and max are exact in any order).
+Aabb box_of(const Vec3* points, std::size_t n) {
+    constexpr std::size_t kChunk = 1 << 14;
+    std::vector<Aabb> partial((n + kChunk - 1) / kChunk);
+    parallel_for_index(partial.size(), [&](std::size_t c) {
+        for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+            partial[c].extend(points[i]);
+        }
+    }, 1);
+    Aabb box;
+    for (const Aabb& b : partial) box.extend(b);
+    return box;
+}
+
 }  // namespace
 
 FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec3 n2, Vec2 uv0,
@@ -50,15 +64,6 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
 IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2) {
     const Vec3 e1 = v1 - v0, e2 = v2 - v0;
     return {v0, e1, e2, cross(e1, e2)};
-}
-
-Triangle make_triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id) {
-    Triangle t;
-    t.bounds.extend(v0);
-    t.bounds.extend(v1);
-    t.bounds.extend(v2);
-    t.id = id;
-    return t;
 }
 
 // Where one triangle's attributes are: its mesh's face and the arrays it indexes.
@@ -144,15 +149,17 @@ void flatten(const Scene& scene, FlatScene& out) {
     }
     if (out.world_vertices.size() < world_size) out.world_vertices.resize(world_size);
 
+    // World-space vertices first, and the box of them all, which the compact records'
+    // grid covers.
+    Aabb box;
     for (std::size_t k = 0; k < scene.instances.size(); ++k) {
         const Instance& inst = scene.instances[k];
         const Mesh& mesh = scene.meshes[inst.mesh];
-        const Eigen::Matrix4f& m = inst.transform;
         const std::size_t offset = out.instances[k].world_offset;
-        const Vec3* positions = mesh.positions.data();
         if (offset != FlatInstance::kOwnVertices) {
             // Each vertex once (a mesh's vertices are shared by about six faces each); the
             // values are those a per-corner transform would give.
+            const Eigen::Matrix4f& m = inst.transform;
             const std::size_t n = mesh.positions.size();
             Vec3* world = out.world_vertices.data() + offset;
             const Eigen::Matrix3f normal_matrix = m.topLeftCorner<3, 3>().inverse().transpose();
@@ -160,15 +167,21 @@ void flatten(const Scene& scene, FlatScene& out) {
                 world[v] = transform_point(m, mesh.positions[v]);
                 world[n + v] = transform_normal(normal_matrix, mesh.normals[v]);
             }, 4096);
-            positions = world;
         }
+        box.extend(box_of(out.world_positions(k), mesh.positions.size()));
+    }
+    out.grid = TriangleGrid::covering(box);
+
+    for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+        const Mesh& mesh = scene.meshes[scene.instances[k].mesh];
+        const Vec3* positions = out.world_positions(k);
         const std::uint32_t base = out.instances[k].first_id;
         parallel_for_index(mesh.faces.size(), [&](std::size_t f) {
             const auto& face = mesh.faces[f];
             const auto id = static_cast<std::uint32_t>(base + f);
             const Vec3 v0 = positions[face[0]], v1 = positions[face[1]], v2 = positions[face[2]];
             out.intersect[id] = make_intersect_triangle(v0, v1, v2);
-            out.triangles[id] = make_triangle(v0, v1, v2, id);
+            out.triangles[id] = out.grid.triangle(v0, v1, v2, id);
         }, 4096);
     }
 }

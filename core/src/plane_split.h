@@ -11,13 +11,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "glint/triangle.h"
+#include "glint/triangle_grid.h"
 #include "task_sync.h"
 #include "triangle_bins.h"
 
@@ -30,8 +33,12 @@ public:
     SplitPlane(int axis, float position)
         : axis_(axis),
           position_(position),
-          lo_offset_(offsetof(Triangle, bounds) + offsetof(Aabb, lo) +
-                     static_cast<std::size_t>(axis) * sizeof(float)) {}
+          // centroid2 is a whole number of steps (at most 2 kSteps), below `position` if it
+          // is below this one.
+          threshold_(static_cast<std::uint32_t>(
+              std::ceil(std::clamp(position, 0.0f, 2 * TriangleGrid::kSteps + 1)))),
+          lo_offset_(offsetof(Triangle, lo) +
+                     static_cast<std::size_t>(axis) * sizeof(std::uint16_t)) {}
 
     /// The middle of the longest axis of a centroid box.
     static SplitPlane midpoint(const Aabb& centroids) {
@@ -42,20 +49,21 @@ public:
     int axis() const { return axis_; }
     float position() const { return position_; }
 
-    /// t.centroid2(axis) < position, reading the axis's two floats at a fixed offset instead
-    /// of choosing among x, y and z for every triangle.
+    /// t.centroid2(axis) < position, in integers, reading the axis's two bounds at a fixed
+    /// offset instead of choosing among x, y and z for every triangle.
     bool goes_left(const Triangle& t) const {
         const char* bytes = reinterpret_cast<const char*>(&t);
-        float lo, hi;
+        std::uint16_t lo, hi;
         std::memcpy(&lo, bytes + lo_offset_, sizeof lo);
-        std::memcpy(&hi, bytes + lo_offset_ + sizeof(Vec3), sizeof hi);
-        return lo + hi < position_;
+        std::memcpy(&hi, bytes + lo_offset_ + sizeof(t.lo), sizeof hi);
+        return std::uint32_t{lo} + hi < threshold_;
     }
 
 private:
-    static_assert(sizeof(Vec3) == 3 * sizeof(float), "Vec3: three packed floats");
+    static_assert(offsetof(Triangle, hi) == offsetof(Triangle, lo) + sizeof(Triangle::lo));
     int axis_;
     float position_;
+    std::uint32_t threshold_;
     std::size_t lo_offset_;
 };
 
@@ -68,12 +76,10 @@ private:
 class SideAccumulator {
 public:
     void add(const Triangle& t, bool left) {
-        // Lanes x, y, z; lane 3 (hi.x, or the id) is ignored.
-        const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
-        const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
+        const SseBox box(t);
         SseSide& side = left ? left_ : right_;
-        side.bounds.extend(box_lo, box_hi, _mm_add_ps(box_lo, box_hi));
-        side.largest = _mm_max_ps(side.largest, _mm_sub_ps(box_hi, box_lo));
+        side.bounds.extend(box.lo, box.hi, _mm_add_ps(box.lo, box.hi));
+        side.largest = _mm_max_ps(side.largest, _mm_sub_ps(box.hi, box.lo));
     }
 
     /// The left side's bounds, then the right's.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -18,9 +19,9 @@
 
 namespace glint {
 
-/// What a node knows of its triangles: their union box, the box of their centroids
-/// (centroids scaled by 2, as Triangle::centroid2 gives them), and the largest extent of
-/// any one triangle along each axis.
+/// What a node knows of its triangles, in grid steps (triangle_grid.h): their union box, the
+/// box of their centroids (centroids scaled by 2, as Triangle::centroid2 gives them), and
+/// the largest extent of any one triangle along each axis.
 struct NodeBounds {
     Aabb box;
     Aabb centroids;
@@ -44,7 +45,7 @@ struct LargeTest {
     explicit LargeTest(const NodeBounds& bounds)
         : axis(bounds.box.longest_axis()), half(0.5f * bounds.box.extent()[axis]) {}
     bool operator()(const Triangle& t) const {
-        return t.bounds.hi[axis] - t.bounds.lo[axis] > half;
+        return t.hi_at(axis) - t.lo_at(axis) > half;
     }
 };
 
@@ -60,6 +61,20 @@ inline Vec3 to_vec3(__m128 v) {
     _mm_store_ps(f, v);
     return {f[0], f[1], f[2]};
 }
+
+/// A triangle's box in steps in SSE registers, lanes x, y, z (lane 3 is not part of it):
+/// the 16-bit bounds widened to 32-bit integers and converted, exactly.
+struct SseBox {
+    __m128 lo, hi;
+
+    explicit SseBox(const Triangle& t) {
+        static_assert(offsetof(Triangle, lo) == 0 && offsetof(Triangle, hi) == 6);
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&t));
+        const __m128i zero = _mm_setzero_si128();
+        lo = _mm_cvtepi32_ps(_mm_unpacklo_epi16(bytes, zero));
+        hi = _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_srli_si128(bytes, 6), zero));
+    }
+};
 
 /// A box and a centroid box in SSE registers (x86-64's baseline; lanes x, y, z, lane 3
 /// ignored), extended with minps/maxps: the same a < b ? a : b as Aabb::extend.
@@ -136,13 +151,11 @@ public:
     }
 
     void add(const Triangle& t) {
-        // Lanes x, y, z of the box; lane 3 (hi.x, or the id) is ignored.
-        const __m128 box_lo = _mm_loadu_ps(&t.bounds.lo.x);
-        const __m128 box_hi = _mm_loadu_ps(&t.bounds.hi.x);
+        const SseBox box(t);
         const int b = grid_.bin_of(t);
         const std::size_t set = added_++ % kSets;
         ++counts_[set][b];
-        sets_[set][b].extend(box_lo, box_hi, _mm_add_ps(box_lo, box_hi));
+        sets_[set][b].extend(box.lo, box.hi, _mm_add_ps(box.lo, box.hi));
         large_ += is_large_(t) ? 1 : 0;
     }
 

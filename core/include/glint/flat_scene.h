@@ -8,6 +8,7 @@
 
 #include "glint/scene.h"
 #include "glint/triangle.h"
+#include "glint/triangle_grid.h"
 
 namespace glint {
 
@@ -25,6 +26,7 @@ struct FlatInstance {
 
 struct FlatScene {
     std::vector<Triangle> triangles;           // compact records; triangles[i].id == i
+    TriangleGrid grid;                         // what their boxes count in
     std::vector<IntersectTriangle> intersect;  // indexed by triangle id: what the leaves read
     std::vector<Material> materials;
 
@@ -66,6 +68,5 @@ void flatten(const Scene&& scene, FlatScene& out) = delete;
 FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec3 n2, Vec2 uv0,
                                 Vec2 uv1, Vec2 uv2, std::uint32_t material);
 IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2);
-Triangle make_triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id);
 
 }  // namespace glint

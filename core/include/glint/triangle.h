@@ -3,6 +3,8 @@
 // partitions, and one that the leaves read by id. The thesis's full array also held the
 // shading attributes; Glint builds those per hit instead (FullTriangle, FlatScene::full).
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "glint/aabb.h"
@@ -10,15 +12,24 @@
 
 namespace glint {
 
-/// What the divide-and-conquer recursion moves around: 28 bytes.
+/// What the divide-and-conquer recursion moves around: 16 bytes. Its box counts in whole
+/// steps of the frame's TriangleGrid (triangle_grid.h), rounded outwards, so that a split
+/// moves 16 bytes a triangle where a box of floats would take 28: the splits of the large
+/// nodes stream every triangle through memory, and are a third of a full-dragon frame.
 struct Triangle {
-    Aabb bounds;
+    std::array<std::uint16_t, 3> lo, hi;  // grid steps
     std::uint32_t id = 0;
 
-    /// Twice the box centre along an axis: the split key (the factor 1/2 does not change order).
-    float centroid2(int axis) const { return bounds.lo[axis] + bounds.hi[axis]; }
+    float lo_at(int axis) const { return lo[static_cast<std::size_t>(axis)]; }
+    float hi_at(int axis) const { return hi[static_cast<std::size_t>(axis)]; }
+    /// Twice the box centre along an axis, in grid steps (exact in a float): the split key.
+    float centroid2(int axis) const { return lo_at(axis) + hi_at(axis); }
+    /// Its box in grid steps.
+    Aabb grid_box() const {
+        return {{lo_at(0), lo_at(1), lo_at(2)}, {hi_at(0), hi_at(1), hi_at(2)}};
+    }
 };
-static_assert(sizeof(Triangle) == 28, "Triangle: 24-byte box + 4-byte id");
+static_assert(sizeof(Triangle) == 16, "Triangle: six 16-bit bounds + 4-byte id");
 
 /// What the intersection test reads of one triangle: 48 bytes, by triangle id. Flattening
 /// writes only this and Triangle per frame; shading attributes stay in the scene until a hit
