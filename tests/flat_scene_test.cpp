@@ -96,7 +96,7 @@ void expect_flattened(const Scene& scene, const FlatScene& flat) {
 
             const IntersectTriangle& hit = flat.intersect[id];
             EXPECT_TRUE(same_bits(hit.v0, t.v0) && same_bits(hit.e1, t.e1) &&
-                        same_bits(hit.e2, t.e2) && same_bits(hit.ng, t.ng))
+                        same_bits(hit.e2, t.e2) && same_bits(hit.normal(), t.ng))
                 << "the leaves' record of triangle " << id;
             EXPECT_TRUE(same_bits(t.e1, t.v1 - t.v0) && same_bits(t.e2, t.v2 - t.v0) &&
                         same_bits(t.ng, cross(t.e1, t.e2)));

@@ -27,7 +27,8 @@ TEST_P(SoupAgainstOracle, DacrtMatchesOracleExactly) {
     std::size_t hits = 0, hittable = 0;
     for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
     for (const IntersectTriangle& t : flat.intersect) {
-        hittable += (t.ng.x != 0 || t.ng.y != 0 || t.ng.z != 0);
+        const Vec3 ng = t.normal();
+        hittable += (ng.x != 0 || ng.y != 0 || ng.z != 0);
     }
     if (hittable > 0) {
         EXPECT_GT(hits, rays.size() / 10) << "the case should exercise hits, not only misses";

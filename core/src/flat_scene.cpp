@@ -50,7 +50,7 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
     t.v2 = v2;
     t.e1 = hit.e1;
     t.e2 = hit.e2;
-    t.ng = hit.ng;
+    t.ng = hit.normal();
     t.n0 = n0;
     t.n1 = n1;
     t.n2 = n2;
@@ -62,8 +62,7 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
 }
 
 IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2) {
-    const Vec3 e1 = v1 - v0, e2 = v2 - v0;
-    return {v0, e1, e2, cross(e1, e2)};
+    return {v0, v1 - v0, v2 - v0};
 }
 
 // Where one triangle's attributes are: its mesh's face and the arrays it indexes.

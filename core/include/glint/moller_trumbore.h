@@ -17,12 +17,13 @@ namespace glint {
 inline bool intersect_moller_trumbore(Vec3 origin, Vec3 direction, float tnear,
                                       const IntersectTriangle& tri, std::uint32_t prim,
                                       Hit& best) {
+    const Vec3 ng = tri.normal();
     const Vec3 s = origin - tri.v0;
     const Vec3 c = cross(s, direction);
-    const float det = -dot(direction, tri.ng);
+    const float det = -dot(direction, ng);
     float u = dot(tri.e2, c);
     float v = -dot(tri.e1, c);
-    float t = dot(s, tri.ng);
+    float t = dot(s, ng);
     // Move the sign of det onto u, v, t so the tests below need no division.
     const float abs_det = det < 0 ? -det : det;
     if (det < 0) {

@@ -31,15 +31,18 @@ struct Triangle {
 };
 static_assert(sizeof(Triangle) == 16, "Triangle: six 16-bit bounds + 4-byte id");
 
-/// What the intersection test reads of one triangle: 48 bytes, by triangle id. Flattening
+/// What the intersection test reads of one triangle: 36 bytes, by triangle id. Flattening
 /// writes only this and Triangle per frame; shading attributes stay in the scene until a hit
-/// asks for them (FlatScene::full).
+/// asks for them (FlatScene::full). The normal is not stored: the test computes it, with the
+/// same bits, where it needs it (the leaves once per triangle, not per pair).
 struct IntersectTriangle {
     Vec3 v0;      // world-space vertex
     Vec3 e1, e2;  // v1 - v0, v2 - v0
-    Vec3 ng;      // e1 x e2, unnormalised geometric normal; zero for zero-area triangles
+
+    /// e1 x e2, the unnormalised geometric normal; zero for zero-area triangles.
+    Vec3 normal() const { return cross(e1, e2); }
 };
-static_assert(sizeof(IntersectTriangle) == 48, "IntersectTriangle: four packed Vec3");
+static_assert(sizeof(IntersectTriangle) == 36, "IntersectTriangle: three packed Vec3");
 
 /// Everything needed to intersect and shade one triangle.
 struct FullTriangle {

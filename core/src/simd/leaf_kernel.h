@@ -20,7 +20,13 @@ namespace glint::simd {
 /// full dragon, within a few percent of each other; 16 was best in most runs).
 inline constexpr std::size_t kLeafPrefetchAhead = 16;
 
-/// A triangle's 48 bytes lie in one cache line or straddle two.
+/// What a leaf's batch holds of a triangle: its record and its normal, computed once for
+/// all the rays of the leaf.
+struct LeafTriangle {
+    Vec3 v0, e1, e2, ng;
+};
+
+/// A triangle's 36 bytes lie in one cache line or straddle two.
 inline void prefetch_for_leaf(const IntersectTriangle& tri) {
     const char* p = reinterpret_cast<const char*>(&tri);
     __builtin_prefetch(p);
@@ -30,7 +36,7 @@ inline void prefetch_for_leaf(const IntersectTriangle& tri) {
 // Every ray of `rays` against the triangles of one batch: batch[k] holds the data of
 // triangles[k].
 template <typename V>
-void intersect_batch(const RayStream& rays, const IntersectTriangle* batch,
+void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
                      std::span<const Triangle> triangles, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     constexpr unsigned kAllLanes = (1u << W) - 1;
@@ -43,7 +49,7 @@ void intersect_batch(const RayStream& rays, const IntersectTriangle* batch,
         const V near = load(RayField::tnear);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
         for (std::size_t k = 0; k < triangles.size(); ++k) {
-            const IntersectTriangle& tri = batch[k];
+            const LeafTriangle& tri = batch[k];
             // s = o - v0; c = s x d
             const V sx = ox - V::broadcast(tri.v0.x), sy = oy - V::broadcast(tri.v0.y),
                     sz = oz - V::broadcast(tri.v0.z);
@@ -79,14 +85,15 @@ void intersect_batch(const RayStream& rays, const IntersectTriangle* batch,
 template <typename V>
 void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
                          const IntersectTriangle* by_id, LeafBest best) {
-    IntersectTriangle batch[kLeafBatch];
+    LeafTriangle batch[kLeafBatch];
     for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
         const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
         for (std::size_t k = first; k < first + count; ++k) {
             if (k + kLeafPrefetchAhead < triangles.size()) {
                 prefetch_for_leaf(by_id[triangles[k + kLeafPrefetchAhead].id]);
             }
-            batch[k - first] = by_id[triangles[k].id];
+            const IntersectTriangle& tri = by_id[triangles[k].id];
+            batch[k - first] = {tri.v0, tri.e1, tri.e2, tri.normal()};
         }
         intersect_batch<V>(rays, batch, triangles.subspan(first, count), best);
     }
