@@ -7,12 +7,15 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dacrt_split.h"
 #include "plane_split.h"
+#include "simd/kernels.h"
 #include "test_support.h"
 
 namespace glint {
@@ -98,6 +101,53 @@ std::vector<std::uint32_t> ids_of(std::span<const Triangle> tris) {
     std::vector<std::uint32_t> ids;
     for (const Triangle& t : tris) ids.push_back(t.id);
     return ids;
+}
+
+// The AVX-512 plane kernels against the baseline's, bit for bit: the placed triangles, the
+// count and both sides' bounds, for node sizes around the group of four and the chunk,
+// triangles in runs of one side (sorted, the fast path) and mixed (shuffled), and planes
+// that send everything to one side.
+TEST(SideSplit, Avx512PlaneKernelsPlaceTheBaselinesBits) {
+    const PlaneSplitKernels avx512 = simd::plane_split_kernels_avx512();
+    if (!isa_supported(Isa::avx512) || avx512.place == kBaselinePlaneSplit.place) {
+        GTEST_SKIP() << "this CPU has no AVX-512 BW and BMI2";
+    }
+    for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3},
+                                    std::size_t{4}, std::size_t{5}, std::size_t{7},
+                                    std::size_t{13}, std::size_t{64}, std::size_t{333},
+                                    2 * kParallelTriangleChunk + 6}) {
+        const FlatScene flat =
+            testing::make_soup(testing::SoupKind::huge_and_tiny, count, count + 5);
+        const std::vector<Triangle>& shuffled = flat.triangles;
+        std::vector<Triangle> sorted = flat.triangles;
+        std::sort(sorted.begin(), sorted.end(), [](const Triangle& a, const Triangle& b) {
+            return a.centroid2(0) < b.centroid2(0);
+        });
+        const NodeBounds bounds = bounds_of(flat.triangles);
+        for (const std::vector<Triangle>* tris : {&shuffled, &std::as_const(sorted)}) {
+            for (int axis = 0; axis < 3; ++axis) {
+                const float mid = 0.5f * (bounds.centroids.lo[axis] + bounds.centroids.hi[axis]);
+                for (const float position : {0.0f, mid, mid + 0.5f, 3 * TriangleGrid::kSteps}) {
+                    const SplitPlane plane(axis, position);
+                    const std::string where = std::to_string(count) + " triangles, axis " +
+                                              std::to_string(axis) + ", position " +
+                                              std::to_string(position);
+                    std::vector<Triangle> expected(count), actual(count);
+                    const SideSplit a =
+                        split_by_plane(*tris, expected.data(), plane, kBaselinePlaneSplit);
+                    const SideSplit b = split_by_plane(*tris, actual.data(), plane, avx512);
+                    EXPECT_EQ(a.left_count, b.left_count) << where;
+                    EXPECT_EQ(avx512.count_left(*tris, plane), a.left_count) << where;
+                    EXPECT_EQ(std::memcmp(expected.data(), actual.data(),
+                                          count * sizeof(Triangle)),
+                              0)
+                        << where << ": placed differently";
+                    EXPECT_TRUE(same_bits(a.left, b.left) && same_bits(a.right, b.right))
+                        << where << ": bounds differ";
+                }
+            }
+        }
+    }
 }
 
 TEST(SideSplit, SplitsOffTheLargeTrianglesInPlaceForAnyThreadCount) {

@@ -172,7 +172,7 @@ public:
           kernels_(simd::kernels(resolve_isa(options.isa))),
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
-          splitter_(buffers.triangles[0], buffers.triangles[1], options),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.plane_split),
           pool_(buffers.scratch) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.

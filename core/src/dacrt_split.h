@@ -57,8 +57,9 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 class TriangleSplitter {
 public:
     TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
-                     const DacrtOptions& options)
-        : arrays_{&first, &second}, options_(options) {}
+                     const DacrtOptions& options,
+                     const PlaneSplitKernels& plane_split = kBaselinePlaneSplit)
+        : arrays_{&first, &second}, options_(options), plane_split_(plane_split) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
@@ -134,8 +135,8 @@ private:
         }
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const SplitPlane plane = SplitPlane::midpoint(bounds.centroids);
-        const SideSplit sides = split_by(tris, range(1 - array, tri_begin, tri_end).data(),
-                                         [&](const Triangle& t) { return plane.goes_left(t); });
+        const SideSplit sides =
+            split_by_plane(tris, range(1 - array, tri_begin, tri_end).data(), plane, plane_split_);
         if (sides.left_count == 0 || sides.left_count == tris.size()) {
             // The centroids are too close for the midpoint to fall between them (a float
             // apart): halve by index instead.
@@ -237,6 +238,7 @@ private:
 
     std::vector<Triangle>* arrays_[2];
     const DacrtOptions& options_;
+    PlaneSplitKernels plane_split_;
 };
 
 }  // namespace glint

@@ -48,6 +48,8 @@ public:
 
     int axis() const { return axis_; }
     float position() const { return position_; }
+    /// Triangles whose centroid2 on axis() is below this whole number go left.
+    std::uint32_t threshold() const { return threshold_; }
 
     /// t.centroid2(axis) < position, in integers, reading the axis's two bounds at a fixed
     /// offset instead of choosing among x, y and z for every triangle.
@@ -190,34 +192,23 @@ std::size_t place_sides(std::span<const Triangle> tris, std::size_t begin, std::
     return left - left_begin;
 }
 
-/// Writes `tris` to `out` (as many) by place_sides, and finds both sides' bounds on the way.
-template <typename GoesLeft>
-SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft& goes_left) {
-    const std::size_t n = tris.size();
-    // Places tris[begin, end): left ones from index `left` up, right ones from `right` - 1
-    // down.
-    const auto place = [&](std::size_t begin, std::size_t end, std::size_t left,
-                           std::size_t right) {
-        SideAccumulator sides;
-        const std::size_t left_count =
-            place_sides(tris, begin, end, goes_left, out, left, right,
-                        [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
-        const std::array<NodeBounds, 2> bounds = sides.finish();
-        return SideSplit{left_count, bounds[0], bounds[1]};
-    };
+/// Writes `tris` to `out` (as many), the left ones from out[0] up and the others from the
+/// end down, each side in its order (place_sides), and finds both sides' bounds. A node of
+/// several chunks counts each chunk's left ones first, so that every chunk knows where its
+/// triangles go, then places the chunks in parallel. count_left(begin, end) counts the left
+/// ones of tris[begin, end); place(begin, end, left, right) places them from out[left] up
+/// and out[right - 1] down and returns their SideSplit.
+template <typename CountLeft, typename Place>
+SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Place& place) {
     const std::size_t chunks = triangle_chunks(n);
     if (chunks <= 1) return place(0, n, 0, n);
 
-    // Each chunk's count of left ones first, so that every chunk knows where its triangles go.
     std::vector<std::size_t> left_before(chunks + 1, 0);
     parallel_for_index(
         chunks,
         [&](std::size_t c) {
             const TriangleChunk chunk = triangle_chunk(c, n);
-            std::size_t left = 0;
-            for (std::size_t i = chunk.begin; i < chunk.end; ++i)
-                left += goes_left(tris[i]) ? 1 : 0;
-            left_before[c + 1] = left;
+            left_before[c + 1] = count_left(chunk.begin, chunk.end);
         },
         1);
     for (std::size_t c = 0; c < chunks; ++c) left_before[c + 1] += left_before[c];
@@ -236,6 +227,64 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
         split.right.extend(part.right);
     }
     return split;
+}
+
+/// Writes `tris` to `out` (as many) by split_in_chunks, testing one triangle at a time.
+template <typename GoesLeft>
+SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft& goes_left) {
+    return split_in_chunks(
+        tris.size(),
+        [&](std::size_t begin, std::size_t end) {
+            std::size_t left = 0;
+            for (std::size_t i = begin; i < end; ++i) left += goes_left(tris[i]) ? 1 : 0;
+            return left;
+        },
+        [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
+            SideAccumulator sides;
+            const std::size_t left_count =
+                place_sides(tris, begin, end, goes_left, out, left, right,
+                            [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
+            const std::array<NodeBounds, 2> bounds = sides.finish();
+            return SideSplit{left_count, bounds[0], bounds[1]};
+        });
+}
+
+/// A split by a plane over one run of triangles, as split_in_chunks's count_left and place
+/// see it. Every ISA's kernels give the same bits (simd/plane_split_avx512.cpp).
+struct PlaneSplitKernels {
+    std::size_t (*count_left)(std::span<const Triangle> tris, const SplitPlane& plane);
+    SideSplit (*place)(std::span<const Triangle> tris, const SplitPlane& plane, Triangle* out,
+                       std::size_t left, std::size_t right);
+};
+
+/// The baseline x86-64 plane kernels: split_by's, one triangle at a time.
+inline std::size_t count_left_of_plane(std::span<const Triangle> tris, const SplitPlane& plane) {
+    std::size_t left = 0;
+    for (const Triangle& t : tris) left += plane.goes_left(t) ? 1 : 0;
+    return left;
+}
+inline SideSplit place_by_plane(std::span<const Triangle> tris, const SplitPlane& plane,
+                                Triangle* out, std::size_t left, std::size_t right) {
+    SideAccumulator sides;
+    const std::size_t left_count = place_sides(
+        tris, 0, tris.size(), [&](const Triangle& t) { return plane.goes_left(t); }, out, left,
+        right, [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
+    const std::array<NodeBounds, 2> bounds = sides.finish();
+    return SideSplit{left_count, bounds[0], bounds[1]};
+}
+inline constexpr PlaneSplitKernels kBaselinePlaneSplit{count_left_of_plane, place_by_plane};
+
+/// Writes `tris` to `out` (as many) by split_in_chunks, with a plane's kernels.
+inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
+                                const SplitPlane& plane, const PlaneSplitKernels& kernels) {
+    return split_in_chunks(
+        tris.size(),
+        [&](std::size_t begin, std::size_t end) {
+            return kernels.count_left(tris.subspan(begin, end - begin), plane);
+        },
+        [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
+            return kernels.place(tris.subspan(begin, end - begin), plane, out, left, right);
+        });
 }
 
 }  // namespace glint

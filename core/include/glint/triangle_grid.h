@@ -1,5 +1,5 @@
 #pragma once
-// The grid that the recursion's triangle boxes count in (Triangle): 65,535 steps of one size
+// The grid that the recursion's triangle boxes count in (Triangle): 32,767 steps of one size
 // on every axis from the low corner of the frame's scene box. One size on all axes keeps
 // lengths in steps comparable across axes, so that the longest axis in steps is the longest
 // in the world. A triangle's box is rounded outwards to whole steps, and a box in steps is
@@ -17,7 +17,9 @@ namespace glint {
 
 struct TriangleGrid {
     /// Grid coordinates run from 0 to this; a box of the scene covers at most kSteps - 1.
-    static constexpr float kSteps = 65535.0f;
+    /// 15 bits, so that lo + hi (Triangle::centroid2) fits in 16: the AVX-512 split adds
+    /// them in 16-bit lanes.
+    static constexpr float kSteps = 32767.0f;
 
     Vec3 origin{0, 0, 0};  // the world position of step 0 on every axis
     float step = 1;        // world length of a step
