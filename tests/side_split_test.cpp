@@ -103,13 +103,13 @@ std::vector<std::uint32_t> ids_of(std::span<const Triangle> tris) {
     return ids;
 }
 
-// The AVX-512 plane kernels against the baseline's, bit for bit: the placed triangles, the
-// count and both sides' bounds, for node sizes around the group of four and the chunk,
+// The AVX-512 triangle kernels against the baseline's, bit for bit: the placed triangles,
+// the count and both sides' bounds, for node sizes around the group of four and the chunk,
 // triangles in runs of one side (sorted, the fast path) and mixed (shuffled), and planes
-// that send everything to one side.
-TEST(SideSplit, Avx512PlaneKernelsPlaceTheBaselinesBits) {
-    const PlaneSplitKernels avx512 = simd::plane_split_kernels_avx512();
-    if (!isa_supported(Isa::avx512) || avx512.place == kBaselinePlaneSplit.place) {
+// that send everything to one side; large-triangle isolation; a run's bounds.
+TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
+    const TriangleKernels avx512 = simd::triangle_kernels_avx512();
+    if (!isa_supported(Isa::avx512) || avx512.place == kBaselineTriangleKernels.place) {
         GTEST_SKIP() << "this CPU has no AVX-512 BW and BMI2";
     }
     for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3},
@@ -125,6 +125,27 @@ TEST(SideSplit, Avx512PlaneKernelsPlaceTheBaselinesBits) {
         });
         const NodeBounds bounds = bounds_of(flat.triangles);
         for (const std::vector<Triangle>* tris : {&shuffled, &std::as_const(sorted)}) {
+            EXPECT_TRUE(same_bits(avx512.bounds(*tris), bounds_of(*tris))) << count;
+            // Isolation's scan, for the node's own LargeTest, for ones that pick many, and at
+            // exactly one triangle's extent (not large) and half a step below it (large).
+            const LargeTest own(bounds);
+            const float extent = (*tris)[0].hi_at(own.axis) - (*tris)[0].lo_at(own.axis);
+            for (const float half :
+                 {own.half, own.half / 4, own.half / 100, extent, extent - 0.5f}) {
+                LargeTest is_large = own;
+                is_large.half = half;
+                std::vector<Triangle> expected = *tris, actual = *tris;
+                const std::size_t max_right = std::max<std::size_t>(count / 4, 1);
+                const auto a = split_off_in_place(std::span(expected), is_large, max_right);
+                const auto b = split_off_large(std::span(actual), is_large, max_right, avx512);
+                ASSERT_EQ(a.has_value(), b.has_value()) << count << " triangles, half " << half;
+                if (a) {
+                    EXPECT_EQ(a->left_count, b->left_count);
+                    EXPECT_TRUE(same_bits(a->left, b->left) && same_bits(a->right, b->right));
+                }
+                EXPECT_EQ(std::memcmp(expected.data(), actual.data(), count * sizeof(Triangle)), 0)
+                    << count << " triangles, half " << half << ": isolated differently";
+            }
             for (int axis = 0; axis < 3; ++axis) {
                 const float mid = 0.5f * (bounds.centroids.lo[axis] + bounds.centroids.hi[axis]);
                 for (const float position : {0.0f, mid, mid + 0.5f, 3 * TriangleGrid::kSteps}) {
@@ -134,7 +155,7 @@ TEST(SideSplit, Avx512PlaneKernelsPlaceTheBaselinesBits) {
                                               std::to_string(position);
                     std::vector<Triangle> expected(count), actual(count);
                     const SideSplit a =
-                        split_by_plane(*tris, expected.data(), plane, kBaselinePlaneSplit);
+                        split_by_plane(*tris, expected.data(), plane, kBaselineTriangleKernels);
                     const SideSplit b = split_by_plane(*tris, actual.data(), plane, avx512);
                     EXPECT_EQ(a.left_count, b.left_count) << where;
                     EXPECT_EQ(avx512.count_left(*tris, plane), a.left_count) << where;

@@ -172,7 +172,7 @@ public:
           kernels_(simd::kernels(resolve_isa(options.isa))),
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
-          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.plane_split),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
           pool_(buffers.scratch) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
@@ -321,7 +321,8 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
         const float* d = records.fields[simd::dx + axis];
         for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
     }
-    const NodeBounds root_bounds = copy_with_bounds(scene.triangles, buffers.triangles[0]);
+    const NodeBounds root_bounds = copy_with_bounds(
+        scene.triangles, buffers.triangles[0], simd::kernels(resolve_isa(options.isa)).triangles);
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();

@@ -69,8 +69,12 @@ struct Recursion {
                              return a.centroid2(axis) < b.centroid2(axis);
                          });
         Aabb left_steps, right_steps;
-        for (std::size_t i = tri_begin; i < tri_mid; ++i) left_steps.extend(triangles[i].grid_box());
-        for (std::size_t i = tri_mid; i < tri_end; ++i) right_steps.extend(triangles[i].grid_box());
+        for (std::size_t i = tri_begin; i < tri_mid; ++i) {
+            left_steps.extend(triangles[i].grid_box());
+        }
+        for (std::size_t i = tri_mid; i < tri_end; ++i) {
+            right_steps.extend(triangles[i].grid_box());
+        }
         const Aabb left_box = scene.grid.world_box(left_steps);
         const Aabb right_box = scene.grid.world_box(right_steps);
 

@@ -17,20 +17,11 @@
 
 namespace glint {
 
-inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
-    NodeBounds b;
-    for (const Triangle& t : triangles) {
-        const Aabb box = t.grid_box();
-        b.box.extend(box);
-        b.centroids.extend(box.lo + box.hi);
-        b.largest = max(b.largest, box.extent());
-    }
-    return b;
-}
-
-/// Copies `from` into `to` and returns bounds_of(to), in parallel chunks: the root's share
-/// of a frame that would otherwise run on one thread while the others wait.
-inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to) {
+/// Copies `from` into `to` and returns bounds_of(to) (by the kernels' bounds), in parallel
+/// chunks: the root's share of a frame that would otherwise run on one thread while the
+/// others wait.
+inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to,
+                                   const TriangleKernels& kernels = kBaselineTriangleKernels) {
     to.resize(from.size());
     const std::size_t chunks = triangle_chunks(from.size());
     std::vector<NodeBounds> partial(chunks);
@@ -41,7 +32,7 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
             const std::size_t n = chunk.end - chunk.begin;
             std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(chunk.begin), n,
                         to.begin() + static_cast<std::ptrdiff_t>(chunk.begin));
-            partial[c] = bounds_of(std::span(to).subspan(chunk.begin, n));
+            partial[c] = kernels.bounds(std::span(to).subspan(chunk.begin, n));
         },
         1);
     NodeBounds bounds;
@@ -58,8 +49,8 @@ class TriangleSplitter {
 public:
     TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
                      const DacrtOptions& options,
-                     const PlaneSplitKernels& plane_split = kBaselinePlaneSplit)
-        : arrays_{&first, &second}, options_(options), plane_split_(plane_split) {}
+                     const TriangleKernels& kernels = kBaselineTriangleKernels)
+        : arrays_{&first, &second}, options_(options), kernels_(kernels) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
@@ -119,8 +110,8 @@ private:
     std::optional<Split> split_large(std::size_t tri_begin, std::size_t tri_end, int array,
                                      const NodeBounds& bounds) {
         const LargeTest is_large(bounds);
-        const std::optional<SideSplit> sides = split_off_in_place(
-            range(array, tri_begin, tri_end), is_large, (tri_end - tri_begin) / 8);
+        const std::optional<SideSplit> sides = split_off_large(
+            range(array, tri_begin, tri_end), is_large, (tri_end - tri_begin) / 8, kernels_);
         if (!sides) return std::nullopt;
         return Split{tri_begin + sides->left_count, is_large.axis, sides->left, sides->right,
                      array};
@@ -136,7 +127,7 @@ private:
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const SplitPlane plane = SplitPlane::midpoint(bounds.centroids);
         const SideSplit sides =
-            split_by_plane(tris, range(1 - array, tri_begin, tri_end).data(), plane, plane_split_);
+            split_by_plane(tris, range(1 - array, tri_begin, tri_end).data(), plane, kernels_);
         if (sides.left_count == 0 || sides.left_count == tris.size()) {
             // The centroids are too close for the midpoint to fall between them (a float
             // apart): halve by index instead.
@@ -238,7 +229,7 @@ private:
 
     std::vector<Triangle>* arrays_[2];
     const DacrtOptions& options_;
-    PlaneSplitKernels plane_split_;
+    TriangleKernels kernels_;
 };
 
 }  // namespace glint

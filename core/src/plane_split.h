@@ -104,42 +104,51 @@ struct SideSplit {
     NodeBounds left, right;
 };
 
-/// Moves the triangles that `goes_right` picks to the end of `tris`, in place, when there
-/// are between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
+/// What a scan for split_off_in_place found in a run of triangles: both sides' bounds, how
+/// many go right, and the indices (in the node) of the first max_right that do.
+struct RightScan {
+    SideSplit sides{0, {}, {}};
+    std::size_t right_count = 0;
+    std::vector<std::size_t> right;
+};
+
+/// Scans tris[begin, end) one triangle at a time.
+template <typename GoesRight>
+void scan_right(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
+                const GoesRight& goes_right, std::size_t max_right, RightScan& out) {
+    SideAccumulator sides;
+    for (std::size_t i = begin; i < end; ++i) {
+        const bool to_right = goes_right(tris[i]);
+        sides.add(tris[i], !to_right);
+        if (to_right && ++out.right_count <= max_right) out.right.push_back(i);
+    }
+    const std::array<NodeBounds, 2> bounds = sides.finish();
+    out.sides = {end - begin - out.right_count, bounds[0], bounds[1]};
+}
+
+/// Moves the triangles that a scan picks to the end of `tris`, in place, when there are
+/// between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
 /// triangle (in parallel chunks when there are many) and only the moved ones are written:
 /// isolating a node's few large triangles this way costs a read of the node, where split_by
 /// would write all of it to move a handful. The moves depend on the chunks' findings in
 /// chunk order only, so the result is the same for any thread count. Nothing is moved, and
-/// nothing returned, when none or too many go right.
-template <typename GoesRight>
-std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const GoesRight& goes_right,
-                                            std::size_t max_right) {
+/// nothing returned, when none or too many go right. scan(begin, end, max_right, out) scans
+/// tris[begin, end) into a fresh RightScan.
+template <typename Scan>
+std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::size_t max_right,
+                                               const Scan& scan) {
     const std::size_t n = tris.size();
-    struct ChunkScan {
-        SideSplit sides;
-        std::size_t right_count = 0;
-        std::vector<std::size_t> right;  // the indices that go right (the first max_right)
-    };
-    const auto scan = [&](std::size_t begin, std::size_t end, ChunkScan& out) {
-        SideAccumulator sides;
-        for (std::size_t i = begin; i < end; ++i) {
-            const bool to_right = goes_right(tris[i]);
-            sides.add(tris[i], !to_right);
-            if (to_right && ++out.right_count <= max_right) out.right.push_back(i);
-        }
-        const std::array<NodeBounds, 2> bounds = sides.finish();
-        out.sides = {end - begin - out.right_count, bounds[0], bounds[1]};
-    };
+    using ChunkScan = RightScan;
     const std::size_t chunks = std::max<std::size_t>(triangle_chunks(n), 1);
     std::vector<ChunkScan> scans(chunks);
     if (chunks == 1) {
-        scan(0, n, scans[0]);
+        scan(0, n, max_right, scans[0]);
     } else {
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
                 const TriangleChunk chunk = triangle_chunk(c, n);
-                scan(chunk.begin, chunk.end, scans[c]);
+                scan(chunk.begin, chunk.end, max_right, scans[c]);
             },
             1);
     }
@@ -168,6 +177,17 @@ std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const Goes
         std::swap(tris[slot], tris[right[mover++]]);
     }
     return split;
+}
+
+/// split_off_in_place_by with any test of a triangle, one triangle at a time.
+template <typename GoesRight>
+std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const GoesRight& goes_right,
+                                            std::size_t max_right) {
+    return split_off_in_place_by(
+        tris, max_right,
+        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
+            scan_right(tris, begin, end, goes_right, max, out);
+        });
 }
 
 /// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
@@ -249,15 +269,20 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
         });
 }
 
-/// A split by a plane over one run of triangles, as split_in_chunks's count_left and place
-/// see it. Every ISA's kernels give the same bits (simd/plane_split_avx512.cpp).
-struct PlaneSplitKernels {
+/// The passes over a run of a node's triangles, per ISA; every ISA's give the same bits
+/// (simd/triangle_kernels_avx512.cpp). For a plane: how many go left, and placing them as
+/// split_in_chunks's `place` does. For large-triangle isolation: scan_right by a LargeTest,
+/// with the indices offset by `first` (the run's place in its node). And the bounds of a run.
+struct TriangleKernels {
     std::size_t (*count_left)(std::span<const Triangle> tris, const SplitPlane& plane);
     SideSplit (*place)(std::span<const Triangle> tris, const SplitPlane& plane, Triangle* out,
                        std::size_t left, std::size_t right);
+    void (*scan_large)(std::span<const Triangle> tris, std::size_t first,
+                       const LargeTest& is_large, std::size_t max_right, RightScan& out);
+    NodeBounds (*bounds)(std::span<const Triangle> tris);
 };
 
-/// The baseline x86-64 plane kernels: split_by's, one triangle at a time.
+/// The baseline x86-64 kernels, one triangle at a time.
 inline std::size_t count_left_of_plane(std::span<const Triangle> tris, const SplitPlane& plane) {
     std::size_t left = 0;
     for (const Triangle& t : tris) left += plane.goes_left(t) ? 1 : 0;
@@ -272,11 +297,17 @@ inline SideSplit place_by_plane(std::span<const Triangle> tris, const SplitPlane
     const std::array<NodeBounds, 2> bounds = sides.finish();
     return SideSplit{left_count, bounds[0], bounds[1]};
 }
-inline constexpr PlaneSplitKernels kBaselinePlaneSplit{count_left_of_plane, place_by_plane};
+inline void scan_large(std::span<const Triangle> tris, std::size_t first,
+                       const LargeTest& is_large, std::size_t max_right, RightScan& out) {
+    scan_right(tris, 0, tris.size(), is_large, max_right, out);
+    for (std::size_t& i : out.right) i += first;
+}
+inline constexpr TriangleKernels kBaselineTriangleKernels{count_left_of_plane, place_by_plane,
+                                                          scan_large, bounds_of};
 
 /// Writes `tris` to `out` (as many) by split_in_chunks, with a plane's kernels.
 inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
-                                const SplitPlane& plane, const PlaneSplitKernels& kernels) {
+                                const SplitPlane& plane, const TriangleKernels& kernels) {
     return split_in_chunks(
         tris.size(),
         [&](std::size_t begin, std::size_t end) {
@@ -284,6 +315,18 @@ inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
         },
         [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
             return kernels.place(tris.subspan(begin, end - begin), plane, out, left, right);
+        });
+}
+
+/// split_off_in_place_by a LargeTest, with the kernels' scan.
+inline std::optional<SideSplit> split_off_large(std::span<Triangle> tris,
+                                                const LargeTest& is_large, std::size_t max_right,
+                                                const TriangleKernels& kernels) {
+    return split_off_in_place_by(
+        tris, max_right,
+        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
+            kernels.scan_large(std::span<const Triangle>(tris).subspan(begin, end - begin),
+                               begin, is_large, max, out);
         });
 }
 

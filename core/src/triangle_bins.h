@@ -37,6 +37,18 @@ struct NodeBounds {
 
 inline constexpr Vec3 kLargestUnknown{kInfinity, kInfinity, kInfinity};
 
+/// The bounds of a run of triangles, one at a time.
+inline NodeBounds bounds_of(std::span<const Triangle> triangles) {
+    NodeBounds b;
+    for (const Triangle& t : triangles) {
+        const Aabb box = t.grid_box();
+        b.box.extend(box);
+        b.centroids.extend(box.lo + box.hi);
+        b.largest = max(b.largest, box.extent());
+    }
+    return b;
+}
+
 /// "Large": spans over half the node's box on the box's longest axis.
 struct LargeTest {
     int axis;

@@ -66,8 +66,8 @@ struct Kernels {
     PartitionKernel partition;
     SplitKernel split;
     LeafKernel leaf;
-    /// The midpoint split's passes over a node's triangles (plane_split.h).
-    PlaneSplitKernels plane_split = kBaselinePlaneSplit;
+    /// The splits' passes over a node's triangles (plane_split.h).
+    TriangleKernels triangles = kBaselineTriangleKernels;
 };
 
 /// The kernels of a resolved ISA (not automatic).
@@ -77,7 +77,8 @@ Kernels kernels_scalar();
 Kernels kernels_sse4();
 Kernels kernels_avx2();
 Kernels kernels_avx512();
-/// The AVX-512 plane split where the CPU also has AVX-512 BW and BMI2, else the baseline's.
-PlaneSplitKernels plane_split_kernels_avx512();
+/// The AVX-512 triangle kernels where the CPU also has AVX-512 BW and BMI2, else the
+/// baseline's.
+TriangleKernels triangle_kernels_avx512();
 
 }  // namespace glint::simd

@@ -21,7 +21,7 @@ namespace glint::simd {
 
 Kernels kernels_avx512() {
     return {partition_rays_with<VFloat16>, split_rays_with<VFloat16>, intersect_leaf_with<VFloat16>,
-            plane_split_kernels_avx512()};
+            triangle_kernels_avx512()};
 }
 
 }  // namespace glint::simd

@@ -1,18 +1,19 @@
-// The midpoint split's counting and placing passes (plane_split.h) in AVX-512, four
-// triangles to a register. A Triangle is 16 bytes, one 128-bit lane: lo in its 16-bit lanes
-// 0-2, hi in 3-5, the id in 6-7. Shifting each lane right by 6 bytes lines hi up with lo, so
-// one add gives lo + hi (centroid2, which fits 16 bits: triangle_grid.h) and one subtract
-// the extent, on every axis of four triangles.
+// The passes over a node's triangles (TriangleKernels, plane_split.h) in AVX-512, four
+// triangles to a register: the midpoint split's counting and placing, large-triangle
+// isolation's scan, and bounds. A Triangle is 16 bytes, one 128-bit lane: lo in its 16-bit
+// lanes 0-2, hi in 3-5, the id in 6-7. Shifting each lane right by 6 bytes lines hi up with
+// lo, so one add gives lo + hi (centroid2, which fits 16 bits: triangle_grid.h) and one
+// subtract the extent, on every axis of four triangles.
 //
-// The sides come in runs (plane_split.h), so most groups of four go one way: such a group
-// is stored whole and extends one side's bounds, unmasked. A mixed group compresses each
-// side in a register and stores it with a mask (AMD's Zen 4 and 5 run a compressing store to
-// memory in microcode, many times slower). The right side's triangles are reversed first, so
-// that, as in place_sides, it is written from the end down in order. Bounds are 16-bit
-// minima and maxima, converted to floats at the end: the same values as the one-at-a-time
-// pass, whose floats hold the same integers. The output is therefore the baseline's, bit for
-// bit. In L2, on runs like the full dragon's, placing takes 0.55 ns a triangle where the
-// baseline takes 1.3 (one thread).
+// The sides come in runs (plane_split.h), and large triangles are few, so most groups of
+// four go one way: such a group is stored whole and extends one side's bounds, unmasked. A
+// mixed group compresses each side in a register and stores it with a mask (AMD's Zen 4 and
+// 5 run a compressing store to memory in microcode, many times slower). The right side's
+// triangles are reversed first, so that, as in place_sides, it is written from the end down
+// in order. Bounds are 16-bit minima and maxima, converted to floats at the end: the same
+// values as the one-at-a-time pass, whose floats hold the same integers. The output is
+// therefore the baseline's, bit for bit. In L2, on runs like the full dragon's, placing
+// takes 0.55 ns a triangle where the baseline takes 1.3 (one thread).
 //
 // Everything defined between the pragmas is compiled for AVX-512 F and BW and BMI2; the
 // shared headers come first (see kernels_avx512.cpp).
@@ -22,6 +23,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -198,14 +200,74 @@ SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane
     return {left_side.count, left_side.finish(), right_side.finish()};
 }
 
+// scan_right by a LargeTest: extent on its axis above `half`. The extent is a whole number
+// of steps, so above half means above floor(half).
+void scan_large_avx512(std::span<const Triangle> tris, std::size_t first,
+                       const LargeTest& is_large, std::size_t max_right, RightScan& out) {
+    const __mmask32 axis_words = 0x01010101u << is_large.axis;
+    const __m512i floor_half = _mm512_set1_epi16(static_cast<short>(static_cast<std::uint16_t>(
+        std::min(std::floor(std::max(is_large.half, 0.0f)), 65535.0f))));
+    Side small_side, large_side;
+    const auto scan_group = [&](__m512i v, unsigned valid, std::size_t index) {
+        const __m512i centroid2 = _mm512_add_epi16(v, _mm512_bsrli_epi128(v, 6));
+        const __m512i extent = _mm512_sub_epi16(_mm512_bsrli_epi128(v, 6), v);
+        const unsigned large =
+            _pext_u32(_mm512_mask_cmpgt_epu16_mask(axis_words, extent, floor_half), axis_words) &
+            valid;
+        if (valid == 15 && large == 0) {
+            small_side.add_all(v, centroid2, extent);
+            return;
+        }
+        small_side.add(v, centroid2, extent, valid & ~large);
+        large_side.add(v, centroid2, extent, large);
+        for (unsigned bits = large; bits != 0; bits &= bits - 1) {
+            if (++out.right_count <= max_right) {
+                const auto k = static_cast<std::size_t>(std::countr_zero(bits));
+                out.right.push_back(first + index + k);
+            }
+        }
+    };
+    const std::size_t n = tris.size(), whole = n / 4 * 4;
+    for (std::size_t i = 0; i < whole; i += 4) {
+        scan_group(_mm512_loadu_si512(tris.data() + i), 15, i);
+    }
+    if (whole < n) {
+        const unsigned valid = (1u << (n - whole)) - 1;
+        scan_group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole), valid,
+                   whole);
+    }
+    out.sides = {small_side.count, small_side.finish(), large_side.finish()};
+}
+
+NodeBounds bounds_avx512(std::span<const Triangle> tris) {
+    Side side;
+    const auto add_group = [&](__m512i v, unsigned valid) {
+        const __m512i shifted = _mm512_bsrli_epi128(v, 6);
+        const __m512i centroid2 = _mm512_add_epi16(v, shifted);
+        const __m512i extent = _mm512_sub_epi16(shifted, v);
+        if (valid == 15) {
+            side.add_all(v, centroid2, extent);
+        } else {
+            side.add(v, centroid2, extent, valid);
+        }
+    };
+    const std::size_t n = tris.size(), whole = n / 4 * 4;
+    for (std::size_t i = 0; i < whole; i += 4) add_group(_mm512_loadu_si512(tris.data() + i), 15);
+    if (whole < n) {
+        const unsigned valid = (1u << (n - whole)) - 1;
+        add_group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole), valid);
+    }
+    return side.finish();
+}
+
 }  // namespace
 
-PlaneSplitKernels plane_split_kernels_avx512() {
+TriangleKernels triangle_kernels_avx512() {
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("avx512bw") || !__builtin_cpu_supports("bmi2")) {
-        return kBaselinePlaneSplit;  // the same results, one triangle at a time
+        return kBaselineTriangleKernels;  // the same results, one triangle at a time
     }
-    return {count_left_of_plane_avx512, place_by_plane_avx512};
+    return {count_left_of_plane_avx512, place_by_plane_avx512, scan_large_avx512, bounds_avx512};
 }
 
 }  // namespace glint::simd
