@@ -307,19 +307,32 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     }
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
-    // One key and one record per ray, written in parallel. Keys start at (tfar, miss).
+    // One key and one record per ray, written in parallel chunks, each of which also counts
+    // its rays along +x, +y, +z (integer sums: the same for any schedule). Keys start at
+    // (tfar, miss).
     const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
     const simd::RayStream records = buffers.records.view(rays.size());
-    parallel_for_index(rays.size(), [&](std::size_t i) {
-        const Ray& r = rays[i];
-        keys[i].store(hit_key(ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity, kMissPrim),
-                      std::memory_order_relaxed);
-        simd::store_ray(records, i, r, static_cast<std::uint32_t>(i));
-    });
+    constexpr std::size_t kSetupChunk = 8192;
+    std::vector<std::array<std::size_t, 3>> chunk_positive((rays.size() + kSetupChunk - 1) /
+                                                           kSetupChunk);
+    parallel_for_index(chunk_positive.size(), [&](std::size_t c) {
+        const std::size_t begin = c * kSetupChunk, end = std::min(rays.size(), begin + kSetupChunk);
+        for (std::size_t i = begin; i < end; ++i) {
+            const Ray& r = rays[i];
+            keys[i].store(hit_key(ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity, kMissPrim),
+                          std::memory_order_relaxed);
+            simd::store_ray(records, i, r, static_cast<std::uint32_t>(i));
+        }
+        std::array<std::size_t, 3> counts = {};
+        for (int axis = 0; axis < 3; ++axis) {
+            const float* d = records.fields[simd::dx + axis];
+            for (std::size_t i = begin; i < end; ++i) counts[axis] += d[i] >= 0 ? 1 : 0;
+        }
+        chunk_positive[c] = counts;
+    }, 1);
     std::array<std::size_t, 3> positive = {};
-    for (int axis = 0; axis < 3; ++axis) {
-        const float* d = records.fields[simd::dx + axis];
-        for (std::size_t i = 0; i < rays.size(); ++i) positive[axis] += d[i] >= 0 ? 1 : 0;
+    for (const auto& counts : chunk_positive) {
+        for (int axis = 0; axis < 3; ++axis) positive[axis] += counts[axis];
     }
     const NodeBounds root_bounds = copy_with_bounds(
         scene.triangles, buffers.triangles[0], simd::kernels(resolve_isa(options.isa)).triangles);

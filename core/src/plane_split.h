@@ -2,10 +2,11 @@
 // Two-way splits in one pass (dacrt_split.h). split_by places each triangle on its side of
 // a plane through the centroids (the midpoint split) and gathers both sides' bounds on the
 // way, so a node costs one pass over its triangles where the binned split costs two; large
-// nodes place fixed chunks in parallel after counting each chunk's sides. split_off_in_place
-// moves a few triangles (a node's large ones) to the end of the node and writes nothing
-// else. Bounds are exact in any order, so every result is that of one pass for any thread
-// count.
+// nodes place fixed chunks in parallel after counting each chunk's sides (split_in_chunks).
+// split_off_in_place moves a few triangles (a node's large ones) to the end of the node and
+// writes nothing else. Bounds are exact in any order, so every result is that of one pass
+// for any thread count. The tracer runs these passes through TriangleKernels, the baseline's
+// below or its ISA's (simd/triangle_kernels_avx512.cpp), which give the same bits.
 
 #include <immintrin.h>
 
@@ -138,9 +139,8 @@ template <typename Scan>
 std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::size_t max_right,
                                                const Scan& scan) {
     const std::size_t n = tris.size();
-    using ChunkScan = RightScan;
     const std::size_t chunks = std::max<std::size_t>(triangle_chunks(n), 1);
-    std::vector<ChunkScan> scans(chunks);
+    std::vector<RightScan> scans(chunks);
     if (chunks == 1) {
         scan(0, n, max_right, scans[0]);
     } else {
@@ -153,11 +153,11 @@ std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::si
             1);
     }
     SideSplit split{0, {}, {}};
-    for (const ChunkScan& s : scans) split.left_count += s.sides.left_count;
+    for (const RightScan& s : scans) split.left_count += s.sides.left_count;
     const std::size_t right_count = n - split.left_count;
     if (right_count == 0 || right_count > max_right) return std::nullopt;
     std::vector<std::size_t> right;  // ascending, since the chunks are in order
-    for (const ChunkScan& s : scans) {
+    for (const RightScan& s : scans) {
         split.left.extend(s.sides.left);
         split.right.extend(s.sides.right);
         right.insert(right.end(), s.right.begin(), s.right.end());
@@ -212,6 +212,19 @@ std::size_t place_sides(std::span<const Triangle> tris, std::size_t begin, std::
     return left - left_begin;
 }
 
+/// place_sides, and both sides' bounds.
+template <typename GoesLeft>
+SideSplit place_with_bounds(std::span<const Triangle> tris, std::size_t begin, std::size_t end,
+                            const GoesLeft& goes_left, Triangle* out, std::size_t left,
+                            std::size_t right) {
+    SideAccumulator sides;
+    const std::size_t left_count =
+        place_sides(tris, begin, end, goes_left, out, left, right,
+                    [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
+    const std::array<NodeBounds, 2> bounds = sides.finish();
+    return SideSplit{left_count, bounds[0], bounds[1]};
+}
+
 /// Writes `tris` to `out` (as many), the left ones from out[0] up and the others from the
 /// end down, each side in its order (place_sides), and finds both sides' bounds. A node of
 /// several chunks counts each chunk's left ones first, so that every chunk knows where its
@@ -260,12 +273,7 @@ SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft
             return left;
         },
         [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
-            SideAccumulator sides;
-            const std::size_t left_count =
-                place_sides(tris, begin, end, goes_left, out, left, right,
-                            [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
-            const std::array<NodeBounds, 2> bounds = sides.finish();
-            return SideSplit{left_count, bounds[0], bounds[1]};
+            return place_with_bounds(tris, begin, end, goes_left, out, left, right);
         });
 }
 
@@ -290,12 +298,9 @@ inline std::size_t count_left_of_plane(std::span<const Triangle> tris, const Spl
 }
 inline SideSplit place_by_plane(std::span<const Triangle> tris, const SplitPlane& plane,
                                 Triangle* out, std::size_t left, std::size_t right) {
-    SideAccumulator sides;
-    const std::size_t left_count = place_sides(
+    return place_with_bounds(
         tris, 0, tris.size(), [&](const Triangle& t) { return plane.goes_left(t); }, out, left,
-        right, [&](const Triangle& t, bool to_left) { sides.add(t, to_left); });
-    const std::array<NodeBounds, 2> bounds = sides.finish();
-    return SideSplit{left_count, bounds[0], bounds[1]};
+        right);
 }
 inline void scan_large(std::span<const Triangle> tris, std::size_t first,
                        const LargeTest& is_large, std::size_t max_right, RightScan& out) {
