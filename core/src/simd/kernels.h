@@ -54,8 +54,9 @@ using LeafKernel = void (*)(const RayStream& rays, std::span<const Triangle> tri
                             const IntersectTriangle* by_id, LeafBest best);
 
 /// The leaf kernel copies its triangles' data, found by id, into an L1-resident buffer of
-/// this many (6 KB, with their normals) before the rays' blocks test them. A leaf's triangles are contiguous, but
-/// their records are scattered: a loop that only copies keeps more of those reads in flight
+/// this many (6 KB, with their normals) before the rays' blocks test them. A leaf's
+/// triangles are contiguous, but their records are scattered: a loop that only copies keeps
+/// more of those reads in flight
 /// than the test, whose arithmetic fills the core's window. On the full dragon's reflection
 /// rays at one thread the leaves' share of the frame went from 34% to 31.5% (frames of the
 /// two alternating in one process). The copy's wait for memory is still about 30% of the
