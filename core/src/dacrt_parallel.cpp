@@ -175,6 +175,9 @@ public:
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
           pool_(buffers.scratch) {}
 
+    /// The kernels of the options' ISA, resolved once per trace.
+    const simd::Kernels& kernels() const { return kernels_; }
+
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
     /// task until it returns. `may_spawn`: whether the caller's stream may be discarded,
@@ -334,12 +337,12 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     for (const auto& counts : chunk_positive) {
         for (int axis = 0; axis < 3; ++axis) positive[axis] += counts[axis];
     }
-    const NodeBounds root_bounds = copy_with_bounds(
-        scene.triangles, buffers.triangles[0], simd::kernels(resolve_isa(options.isa)).triangles);
+    ParallelDacrt tracer(scene, options, keys, buffers);
+    const NodeBounds root_bounds =
+        copy_with_bounds(scene.triangles, buffers.triangles[0], tracer.kernels().triangles);
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
-    ParallelDacrt tracer(scene, options, keys, buffers);
     tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, positive, 0,
                    buffers.scratch.root(), true);
 
