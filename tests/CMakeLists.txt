@@ -16,6 +16,7 @@ add_executable(glint_tests
     model_loader_test.cpp
     parallel_determinism_test.cpp
     ray_file_test.cpp
+    ray_io_kernel_test.cpp
     scenes_test.cpp
     tracer_oracle_test.cpp
     triangle_bins_test.cpp

@@ -15,40 +15,30 @@
 //    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to
 //    threads. A record's tfar is a task-local bound for culling, refreshed from the shared
 //    key at every leaf.
+//  - Loading the rays into the stream and the keys, and turning the final keys into hits,
+//    are per-ray passes in SIMD too (simd/ray_io_kernel.h): on dense rays of a small scene
+//    they are a large part of the frame.
 //  - u and v are not stored during the trace: at the end each ray's winning triangle is
-//    intersected once more with the same kernel, which reproduces t, u and v bit for bit.
+//    intersected once more with the same arithmetic, which reproduces t, u and v bit for bit.
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
-#include <cassert>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
 
 #include "glint/dacrt.h"
-#include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
 #include "dacrt_split.h"
+#include "hit_key.h"
 #include "simd/kernels.h"
 #include "task_sync.h"
 
 namespace glint {
 
 namespace {
-
-// Floats as unsigned integers in the same order (t is never NaN here; -0 was made +0).
-std::uint32_t ordered_bits(float t) {
-    const auto b = std::bit_cast<std::uint32_t>(t);
-    return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
-}
-float from_ordered_bits(std::uint32_t o) {
-    return std::bit_cast<float>((o & 0x80000000u) ? (o & 0x7FFFFFFFu) : ~o);
-}
-std::uint64_t hit_key(float t, std::uint32_t prim) {
-    return (std::uint64_t{ordered_bits(t)} << 32) | prim;
-}
 
 /// A leaf's closest hits so far, handed to the leaf kernel.
 struct LeafScratch {
@@ -311,54 +301,36 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
     // One key and one record per ray, written in parallel chunks, each of which also counts
-    // its rays along +x, +y, +z (integer sums: the same for any schedule). Keys start at
-    // (tfar, miss).
+    // its rays along +x, +y, +z (integer sums: the same for any schedule).
     const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
     const simd::RayStream records = buffers.records.view(rays.size());
-    constexpr std::size_t kSetupChunk = 8192;
-    std::vector<std::array<std::size_t, 3>> chunk_positive((rays.size() + kSetupChunk - 1) /
-                                                           kSetupChunk);
-    parallel_for_index(chunk_positive.size(), [&](std::size_t c) {
-        const std::size_t begin = c * kSetupChunk, end = std::min(rays.size(), begin + kSetupChunk);
-        for (std::size_t i = begin; i < end; ++i) {
-            const Ray& r = rays[i];
-            keys[i].store(hit_key(ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity, kMissPrim),
-                          std::memory_order_relaxed);
-            simd::store_ray(records, i, r, static_cast<std::uint32_t>(i));
-        }
-        std::array<std::size_t, 3> counts = {};
-        for (int axis = 0; axis < 3; ++axis) {
-            const float* d = records.fields[simd::dx + axis];
-            for (std::size_t i = begin; i < end; ++i) counts[axis] += d[i] >= 0 ? 1 : 0;
-        }
-        chunk_positive[c] = counts;
+    ParallelDacrt tracer(scene, options, keys, buffers);
+    const simd::Kernels& kernels = tracer.kernels();
+    constexpr std::size_t kChunk = 8192;  // a multiple of kMaxLanes, as load_rays needs
+    const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+    std::vector<std::array<std::size_t, 3>> chunk_positive(chunks);
+    parallel_for_index(chunks, [&](std::size_t c) {
+        chunk_positive[c] = kernels.load_rays(rays, c * kChunk,
+                                              std::min(rays.size(), (c + 1) * kChunk),
+                                              records, keys.data());
     }, 1);
     std::array<std::size_t, 3> positive = {};
     for (const auto& counts : chunk_positive) {
         for (int axis = 0; axis < 3; ++axis) positive[axis] += counts[axis];
     }
-    ParallelDacrt tracer(scene, options, keys, buffers);
     const NodeBounds root_bounds =
-        copy_with_bounds(scene.triangles, buffers.triangles[0], tracer.kernels().triangles);
+        copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
     tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, positive, 0,
                    buffers.scratch.root(), true);
 
-    // Reproduce t, u, v of each winner with the same kernel.
-    parallel_for_index(rays.size(), [&](std::size_t i) {
-        const std::uint64_t key = keys[i].load(std::memory_order_relaxed);
-        const auto prim = static_cast<std::uint32_t>(key);
-        Hit best;
-        if (prim != kMissPrim) {
-            best.t = rays[i].tfar;
-            intersect_moller_trumbore(rays[i].origin, rays[i].direction, rays[i].tnear,
-                                      scene.intersect[prim], prim, best);
-            assert(best.prim == prim && best.t == from_ordered_bits(std::uint32_t(key >> 32)));
-        }
-        hits[i] = best.is_hit() ? best : Hit{};
-    });
+    // Reproduce t, u, v of each winner with the same arithmetic.
+    parallel_for_index(chunks, [&](std::size_t c) {
+        kernels.finish_hits(rays, c * kChunk, std::min(rays.size(), (c + 1) * kChunk),
+                            keys.data(), scene.intersect.data(), hits.data());
+    }, 1);
     return buffers.scratch.total_stats();
 }
 

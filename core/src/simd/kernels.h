@@ -1,15 +1,20 @@
 #pragma once
-// The two kernels of the tracer, each written once against a vector type (filter_kernel.h,
-// leaf_kernel.h) and compiled for every ISA: the ray-box filter over a ray stream and the
-// leaf's all-pairs test. Every ISA gives the same answers, bit for bit.
+// The kernels of the tracer, each written once against a vector type (filter_kernel.h,
+// leaf_kernel.h, ray_io_kernel.h) and compiled for every ISA: the ray-box filter over a ray
+// stream, the leaf's all-pairs test, and the per-ray passes at the two ends of a trace.
+// Every ISA gives the same answers, bit for bit.
 
 #include <array>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "glint/aabb.h"
 #include "glint/isa.h"
+#include "glint/ray.h"
 #include "glint/triangle.h"
+#include "../hit_key.h"
 #include "plane_split.h"
 #include "ray_stream.h"
 
@@ -63,10 +68,28 @@ using LeafKernel = void (*)(const RayStream& rays, std::span<const Triangle> tri
 /// leaf's time there (perf).
 inline constexpr std::size_t kLeafBatch = 128;
 
+/// Writes rays[begin, end) as the records [begin, end) of `out`, each with its index as id,
+/// and sets each one's key to (tfar, kMissPrim) (hit_key.h); an untraceable ray gets the
+/// empty interval of store_ray and the key (+inf, kMissPrim). Returns how many of those rays
+/// point along +x, +y and +z. Whole vectors are stored: unless `end` is the stream's end,
+/// end - begin must be a multiple of kMaxLanes.
+using LoadRaysKernel = std::array<std::size_t, 3> (*)(std::span<const Ray> rays,
+                                                      std::size_t begin, std::size_t end,
+                                                      RayStream out,
+                                                      std::atomic<std::uint64_t>* keys);
+
+/// The hits of rays[begin, end) from their final keys: t, u and v of each winner with
+/// exactly the arithmetic of intersect_moller_trumbore, Hit{} for a miss.
+using FinishHitsKernel = void (*)(std::span<const Ray> rays, std::size_t begin,
+                                  std::size_t end, const std::atomic<std::uint64_t>* keys,
+                                  const IntersectTriangle* by_id, Hit* hits);
+
 struct Kernels {
     PartitionKernel partition;
     SplitKernel split;
     LeafKernel leaf;
+    LoadRaysKernel load_rays;
+    FinishHitsKernel finish_hits;
     /// The splits' passes over a node's triangles (plane_split.h).
     TriangleKernels triangles = kBaselineTriangleKernels;
 };

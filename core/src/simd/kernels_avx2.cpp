@@ -11,11 +11,13 @@
 #include "vfloat_avx2.h"
 #include "filter_kernel.h"
 #include "leaf_kernel.h"
+#include "ray_io_kernel.h"
 
 namespace glint::simd {
 
 Kernels kernels_avx2() {
-    return {partition_rays_with<VFloat8>, split_rays_with<VFloat8>, intersect_leaf_with<VFloat8>};
+    return {partition_rays_with<VFloat8>, split_rays_with<VFloat8>, intersect_leaf_with<VFloat8>,
+            load_rays_with<VFloat8>, finish_hits_with<VFloat8>};
 }
 
 }  // namespace glint::simd

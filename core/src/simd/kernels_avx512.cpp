@@ -16,11 +16,13 @@
 #include "vfloat_avx512.h"
 #include "filter_kernel.h"
 #include "leaf_kernel.h"
+#include "ray_io_kernel.h"
 
 namespace glint::simd {
 
 Kernels kernels_avx512() {
     return {partition_rays_with<VFloat16>, split_rays_with<VFloat16>, intersect_leaf_with<VFloat16>,
+            load_rays_with<VFloat16>, finish_hits_with<VFloat16>,
             triangle_kernels_avx512()};
 }
 

@@ -11,11 +11,13 @@
 #include "vfloat_sse4.h"
 #include "filter_kernel.h"
 #include "leaf_kernel.h"
+#include "ray_io_kernel.h"
 
 namespace glint::simd {
 
 Kernels kernels_sse4() {
-    return {partition_rays_with<VFloat4>, split_rays_with<VFloat4>, intersect_leaf_with<VFloat4>};
+    return {partition_rays_with<VFloat4>, split_rays_with<VFloat4>, intersect_leaf_with<VFloat4>,
+            load_rays_with<VFloat4>, finish_hits_with<VFloat4>};
 }
 
 }  // namespace glint::simd

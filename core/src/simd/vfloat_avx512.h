@@ -4,6 +4,8 @@
 
 #include <immintrin.h>
 
+#include <cstdint>
+
 namespace glint::simd {
 
 struct VFloat16 {
@@ -15,6 +17,12 @@ struct VFloat16 {
 
     static VFloat16 load(const float* p) { return {_mm512_loadu_ps(p)}; }
     static VFloat16 broadcast(float f) { return {_mm512_set1_ps(f)}; }
+    /// Lane i: base[offsets[i]].
+    static VFloat16 gather(const float* base, const std::int32_t* offsets) {
+        const auto at = [&](int i) { return base[offsets[i]]; };
+        return {_mm512_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8), at(9),
+                               at(10), at(11), at(12), at(13), at(14), at(15))};
+    }
     void store(float* p) const { _mm512_storeu_ps(p, v); }
     static unsigned bits(Mask m) { return static_cast<unsigned>(m.m); }
 };

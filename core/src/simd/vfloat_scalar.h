@@ -13,6 +13,10 @@ struct VFloat1 {
 
     static VFloat1 load(const float* p) { return {*p}; }
     static VFloat1 broadcast(float f) { return {f}; }
+    /// Lane i: base[offsets[i]].
+    static VFloat1 gather(const float* base, const std::int32_t* offsets) {
+        return {base[offsets[0]]};
+    }
     void store(float* p) const { *p = v; }
     static unsigned bits(Mask m) { return m ? 1u : 0u; }
 };

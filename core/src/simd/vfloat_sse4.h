@@ -16,6 +16,10 @@ struct VFloat4 {
 
     static VFloat4 load(const float* p) { return {_mm_loadu_ps(p)}; }
     static VFloat4 broadcast(float f) { return {_mm_set1_ps(f)}; }
+    /// Lane i: base[offsets[i]] (SSE has no gather: four loads).
+    static VFloat4 gather(const float* base, const std::int32_t* offsets) {
+        return {_mm_setr_ps(base[offsets[0]], base[offsets[1]], base[offsets[2]], base[offsets[3]])};
+    }
     void store(float* p) const { _mm_storeu_ps(p, v); }
     static unsigned bits(Mask m) { return static_cast<unsigned>(_mm_movemask_ps(m.m)); }
 };

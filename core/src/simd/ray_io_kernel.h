@@ -1,0 +1,150 @@
+#pragma once
+// The two per-ray passes at the ends of a trace, written once against a vector type V:
+// loading the caller's rays into the stream and the keys, and turning each ray's winning key
+// into its hit. Both read the caller's Ray records with gathers (W records at a time), so
+// the tests of every field run W lanes wide and without branches; on dense primary rays of a
+// small scene the two passes took about a third of the frame as scalar loops. Include it only
+// after the vector type, inside the target region of its ISA.
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cassert>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "../hit_key.h"
+#include "kernels.h"
+
+namespace glint::simd {
+
+inline constexpr std::int32_t kRayFloats = sizeof(Ray) / sizeof(float);
+static_assert(sizeof(Ray) == kRayFloats * sizeof(float), "Ray is a record of floats");
+
+/// Offsets in floats of rays [base, base + W) of `count` from base's record, for gathers: a
+/// lane past the last ray reads the first one again, so nothing is read past the array.
+template <int W>
+std::array<std::int32_t, W> ray_offsets(std::size_t count) {
+    std::array<std::int32_t, W> offsets;
+    for (int lane = 0; lane < W; ++lane) {
+        offsets[lane] = static_cast<std::size_t>(lane) < count ? lane * kRayFloats : 0;
+    }
+    return offsets;
+}
+
+template <typename V>
+std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t begin,
+                                          std::size_t end, RayStream out,
+                                          std::atomic<std::uint64_t>* keys) {
+    constexpr int W = V::kWidth;
+    const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
+    const auto full = ray_offsets<W>(W);
+    std::array<std::size_t, 3> positive = {};
+    alignas(64) float key_t_lanes[W];
+    for (std::size_t base = begin; base < end; base += W) {
+        const std::size_t count = std::min<std::size_t>(W, end - base);
+        const auto tail = count < W ? ray_offsets<W>(count) : full;
+        const float* record = reinterpret_cast<const float*>(rays.data() + base);
+        for (int line = 0; line < W * kRayFloats; line += 16) __builtin_prefetch(record + 8 * W * kRayFloats + line);
+        const auto field = [&](std::size_t offset) { return V::gather(record + offset / 4, tail.data()); };
+        const V o[3] = {field(offsetof(Ray, origin.x)), field(offsetof(Ray, origin.y)),
+                        field(offsetof(Ray, origin.z))};
+        const V d[3] = {field(offsetof(Ray, direction.x)), field(offsetof(Ray, direction.y)),
+                        field(offsetof(Ray, direction.z))};
+        const V tnear = field(offsetof(Ray, tnear)), tfar = field(offsetof(Ray, tfar));
+        // ray_is_traceable, lane by lane: |x| < inf fails for infinities and NaN.
+        auto finite = abs(tnear) < inf;
+        auto nonzero = abs(d[0]) > zero;
+        for (int axis = 0; axis < 3; ++axis) {
+            finite = mask_and(finite, mask_and(abs(o[axis]) < inf, abs(d[axis]) < inf));
+            nonzero = mask_or(nonzero, abs(d[axis]) > zero);
+        }
+        const auto traceable = mask_and(mask_and(finite, nonzero), tnear <= tfar);
+        const unsigned valid = (1u << count) - 1;
+        // Whole vectors: the lanes past the chunk land past the stream's last ray (its slack)
+        // or on records the next block of this chunk writes.
+        for (int axis = 0; axis < 3; ++axis) {
+            o[axis].store(out.fields[RayField::ox + axis] + base);
+            d[axis].store(out.fields[RayField::dx + axis] + base);
+            positive[axis] += std::popcount(V::bits(d[axis] >= zero) & valid);
+        }
+        select(traceable, tnear, inf).store(out.fields[RayField::tnear] + base);
+        select(traceable, tfar, minus_inf).store(out.fields[RayField::tfar] + base);
+        select(traceable, tfar + zero, inf).store(key_t_lanes);
+        float* const ids = out.fields[RayField::id];
+        for (std::size_t lane = 0; lane < count; ++lane) {
+            const auto i = static_cast<std::uint32_t>(base + lane);
+            ids[i] = std::bit_cast<float>(i);
+            keys[i].store(hit_key(key_t_lanes[lane], kMissPrim), std::memory_order_relaxed);
+        }
+    }
+    return positive;
+}
+
+template <typename V>
+void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
+                      const std::atomic<std::uint64_t>* keys, const IntersectTriangle* by_id,
+                      Hit* hits) {
+    constexpr int W = V::kWidth;
+    constexpr std::int32_t kTriangleFloats = sizeof(IntersectTriangle) / sizeof(float);
+    const V zero = V::broadcast(0.0f);
+    const auto full = ray_offsets<W>(W);
+    alignas(64) std::int32_t triangle_offsets[W];
+    alignas(64) float t_out[W], u_out[W], v_out[W];
+    std::uint32_t prims[W];
+    for (std::size_t base = begin; base < end; base += W) {
+        const std::size_t count = std::min<std::size_t>(W, end - base);
+        bool any_hit = false;
+        for (int lane = 0; lane < W; ++lane) {
+            const std::uint32_t prim = static_cast<std::size_t>(lane) < count
+                                           ? prim_of_key(keys[base + lane].load(std::memory_order_relaxed))
+                                           : kMissPrim;
+            prims[lane] = prim;
+            // A miss's lane computes on triangle 0 and is not stored.
+            triangle_offsets[lane] = prim == kMissPrim ? 0 : static_cast<std::int32_t>(prim) * kTriangleFloats;
+            any_hit = any_hit || prim != kMissPrim;
+        }
+        if (any_hit) {
+            const auto tail = count < W ? ray_offsets<W>(count) : full;
+            const float* record = reinterpret_cast<const float*>(rays.data() + base);
+            for (int line = 0; line < W * kRayFloats; line += 16) __builtin_prefetch(record + 8 * W * kRayFloats + line);
+            const auto ray = [&](std::size_t offset) { return V::gather(record + offset / 4, tail.data()); };
+            const float* tri = reinterpret_cast<const float*>(by_id);
+            const auto vertex = [&](int k) { return V::gather(tri + k, triangle_offsets); };
+            const V ox = ray(offsetof(Ray, origin.x)), oy = ray(offsetof(Ray, origin.y)),
+                    oz = ray(offsetof(Ray, origin.z));
+            const V dx = ray(offsetof(Ray, direction.x)), dy = ray(offsetof(Ray, direction.y)),
+                    dz = ray(offsetof(Ray, direction.z));
+            const V v0x = vertex(0), v0y = vertex(1), v0z = vertex(2);
+            const V e1x = vertex(3), e1y = vertex(4), e1z = vertex(5);
+            const V e2x = vertex(6), e2y = vertex(7), e2z = vertex(8);
+            // The operations of intersect_moller_trumbore, in its order: the winner's test
+            // passed in the trace, so only t, u and v are computed again.
+            const V ngx = e1y * e2z - e1z * e2y, ngy = e1z * e2x - e1x * e2z,
+                    ngz = e1x * e2y - e1y * e2x;
+            const V sx = ox - v0x, sy = oy - v0y, sz = oz - v0z;
+            const V cx = sy * dz - sz * dy, cy = sz * dx - sx * dz, cz = sx * dy - sy * dx;
+            const V det = -(dx * ngx + dy * ngy + dz * ngz);
+            const V u = flip_sign(e2x * cx + e2y * cy + e2z * cz, det);
+            const V v = flip_sign(-(e1x * cx + e1y * cy + e1z * cz), det);
+            const V t = flip_sign(sx * ngx + sy * ngy + sz * ngz, det);
+            const V abs_det = flip_sign(det, det);
+            (t / abs_det + zero).store(t_out);
+            (u / abs_det).store(u_out);
+            (v / abs_det).store(v_out);
+        }
+        for (std::size_t lane = 0; lane < count; ++lane) {
+            const std::uint32_t prim = prims[lane];
+            if (prim == kMissPrim) {
+                hits[base + lane] = Hit{};
+                continue;
+            }
+            assert(t_out[lane] == t_of_key(keys[base + lane].load(std::memory_order_relaxed)));
+            hits[base + lane] = Hit{prim, t_out[lane], u_out[lane], v_out[lane]};
+        }
+    }
+}
+
+}  // namespace glint::simd

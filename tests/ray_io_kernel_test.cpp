@@ -1,0 +1,148 @@
+// Every ISA's per-ray passes at the ends of a trace (simd/ray_io_kernel.h) against the
+// scalar statements they replace, bit for bit:
+//  - load_rays against store_ray and the key (tfar, miss), for every kind of untraceable
+//    ray, every tail length of every width and a chunk that does not start at ray 0; the
+//    records before the chunk stay as they were;
+//  - finish_hits against intersect_moller_trumbore over every triangle (the oracle's
+//    answer, from its key), misses included.
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "glint/moller_trumbore.h"
+#include "simd/kernels.h"
+#include "test_support.h"
+
+namespace glint {
+namespace {
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512};
+
+std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
+
+/// Rays with every way of being untraceable mixed in, and the tfar values that need care.
+std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        Ray& r = rays[i];
+        switch (i % 13) {
+            case 1: r.origin.y = nan; break;
+            case 2: r.direction.z = kInfinity; break;
+            case 3: r.direction = {0, 0, 0}; break;
+            case 4: r.tnear = 2.0f, r.tfar = 1.0f; break;
+            case 5: r.tfar = nan; break;
+            case 6: r.tnear = -0.0f, r.tfar = -0.0f; break;  // traceable; the key's t is +0
+            case 7: r.tfar = 3.5f; break;
+            case 8: r.direction = {-r.direction.x, -0.0f, r.direction.z}; break;
+            case 9: r.tnear = -kInfinity; break;
+            default: break;
+        }
+    }
+    return rays;
+}
+
+TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
+    const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 20, 4);
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        const simd::LoadRaysKernel load_rays = simd::kernels(isa).load_rays;
+        for (std::size_t begin : {std::size_t{0}, simd::kMaxLanes, 3 * simd::kMaxLanes}) {
+            for (std::size_t count = 0; count <= 40; ++count) {
+                const std::size_t end = begin + count;
+                const std::vector<Ray> rays =
+                    with_edge_cases(testing::mixed_rays(flat, end, 31 * count + begin));
+                simd::RayStreamStorage storage;
+                const simd::RayStream out = storage.view(end);
+                for (int f = 0; f < simd::kRayFields; ++f) std::fill_n(out.fields[f], end, 7.0f);
+                std::vector<std::atomic<std::uint64_t>> keys(end);
+                for (auto& key : keys) key = 42;
+
+                const auto positive = load_rays(rays, begin, end, out, keys.data());
+
+                const std::string where = std::string(to_string(isa)) + ", rays [" +
+                                          std::to_string(begin) + ", " + std::to_string(end) + ")";
+                simd::RayStreamStorage expected_storage;
+                const simd::RayStream expected = expected_storage.view(end);
+                std::array<std::size_t, 3> expected_positive = {};
+                for (std::size_t i = 0; i < end; ++i) {
+                    if (i < begin) {
+                        for (int f = 0; f < simd::kRayFields; ++f) ASSERT_EQ(out.fields[f][i], 7.0f) << where;
+                        ASSERT_EQ(keys[i], 42u) << where;
+                        continue;
+                    }
+                    simd::store_ray(expected, i, rays[i], static_cast<std::uint32_t>(i));
+                    for (int f = 0; f < simd::kRayFields; ++f) {
+                        ASSERT_EQ(bits(out.fields[f][i]), bits(expected.fields[f][i]))
+                            << where << ", ray " << i << ", field " << f;
+                    }
+                    const Ray& r = rays[i];
+                    const float key_t = ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity;
+                    ASSERT_EQ(keys[i], hit_key(key_t, kMissPrim)) << where << ", ray " << i;
+                    for (int axis = 0; axis < 3; ++axis) {
+                        expected_positive[axis] += expected.fields[simd::dx + axis][i] >= 0 ? 1 : 0;
+                    }
+                }
+                EXPECT_EQ(positive, expected_positive) << where;
+            }
+        }
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
+    const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 60, 9);
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        const simd::FinishHitsKernel finish_hits = simd::kernels(isa).finish_hits;
+        std::size_t ray_count = 0, hit_count = 0;
+        for (std::size_t begin : {std::size_t{0}, std::size_t{5}}) {
+            for (std::size_t count = 0; count <= 40; ++count) {
+                const std::size_t end = begin + count;
+                const std::vector<Ray> rays =
+                    with_edge_cases(testing::aimed_rays(flat, end, 17 * count + begin));
+                std::vector<Hit> expected(end);
+                std::vector<std::atomic<std::uint64_t>> keys(end);
+                ray_count += count;
+                for (std::size_t i = 0; i < end; ++i) {
+                    const Ray& r = rays[i];
+                    Hit best{kMissPrim, r.tfar};
+                    if (ray_is_traceable(r)) {
+                        for (std::uint32_t id = 0; id < flat.intersect.size(); ++id) {
+                            intersect_moller_trumbore(r.origin, r.direction, r.tnear,
+                                                      flat.intersect[id], id, best);
+                        }
+                    }
+                    expected[i] = best.is_hit() ? best : Hit{};
+                    keys[i] = best.is_hit() ? hit_key(best.t, best.prim) : hit_key(kInfinity, kMissPrim);
+                    hit_count += i >= begin && best.is_hit() ? 1 : 0;
+                }
+                std::vector<Hit> hits(end, Hit{7, 7.0f, 7.0f, 7.0f});
+
+                finish_hits(rays, begin, end, keys.data(), flat.intersect.data(), hits.data());
+
+                const std::string where = std::string(to_string(isa)) + ", rays [" +
+                                          std::to_string(begin) + ", " + std::to_string(end) + ")";
+                for (std::size_t i = 0; i < end; ++i) {
+                    const Hit want = i < begin ? Hit{7, 7.0f, 7.0f, 7.0f} : expected[i];
+                    ASSERT_EQ(hits[i].prim, want.prim) << where << ", ray " << i;
+                    ASSERT_EQ(bits(hits[i].t), bits(want.t)) << where << ", ray " << i;
+                    ASSERT_EQ(bits(hits[i].u), bits(want.u)) << where << ", ray " << i;
+                    ASSERT_EQ(bits(hits[i].v), bits(want.v)) << where << ", ray " << i;
+                }
+            }
+        }
+        EXPECT_GT(hit_count, ray_count / 3) << to_string(isa) << ": too few rays hit to test";
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+}  // namespace
+}  // namespace glint
