@@ -30,16 +30,35 @@ std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
         Ray& r = rays[i];
         switch (i % 13) {
-            case 1: r.origin.y = nan; break;
-            case 2: r.direction.z = kInfinity; break;
-            case 3: r.direction = {0, 0, 0}; break;
-            case 4: r.tnear = 2.0f, r.tfar = 1.0f; break;
-            case 5: r.tfar = nan; break;
-            case 6: r.tnear = -0.0f, r.tfar = -0.0f; break;  // traceable; the key's t is +0
-            case 7: r.tfar = 3.5f; break;
-            case 8: r.direction = {-r.direction.x, -0.0f, r.direction.z}; break;
-            case 9: r.tnear = -kInfinity; break;
-            default: break;
+            case 1:
+                r.origin.y = nan;
+                break;
+            case 2:
+                r.direction.z = kInfinity;
+                break;
+            case 3:
+                r.direction = {0, 0, 0};
+                break;
+            case 4:
+                r.tnear = 2.0f, r.tfar = 1.0f;
+                break;
+            case 5:
+                r.tfar = nan;
+                break;
+            case 6:
+                r.tnear = -0.0f, r.tfar = -0.0f;
+                break;  // traceable; the key's t is +0
+            case 7:
+                r.tfar = 3.5f;
+                break;
+            case 8:
+                r.direction = {-r.direction.x, -0.0f, r.direction.z};
+                break;
+            case 9:
+                r.tnear = -kInfinity;
+                break;
+            default:
+                break;
         }
     }
     return rays;
@@ -72,7 +91,8 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                 std::array<std::size_t, 3> expected_positive = {};
                 for (std::size_t i = 0; i < end; ++i) {
                     if (i < begin) {
-                        for (int f = 0; f < simd::kRayFields; ++f) ASSERT_EQ(out.fields[f][i], 7.0f) << where;
+                        for (int f = 0; f < simd::kRayFields; ++f)
+                            ASSERT_EQ(out.fields[f][i], 7.0f) << where;
                         ASSERT_EQ(keys[i], 42u) << where;
                         continue;
                     }
@@ -121,7 +141,8 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
                         }
                     }
                     expected[i] = best.is_hit() ? best : Hit{};
-                    keys[i] = best.is_hit() ? hit_key(best.t, best.prim) : hit_key(kInfinity, kMissPrim);
+                    keys[i] =
+                        best.is_hit() ? hit_key(best.t, best.prim) : hit_key(kInfinity, kMissPrim);
                     hit_count += i >= begin && best.is_hit() ? 1 : 0;
                 }
                 std::vector<Hit> hits(end, Hit{7, 7.0f, 7.0f, 7.0f});

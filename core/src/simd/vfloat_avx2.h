@@ -16,7 +16,8 @@ struct VFloat8 {
 
     static VFloat8 load(const float* p) { return {_mm256_loadu_ps(p)}; }
     static VFloat8 broadcast(float f) { return {_mm256_set1_ps(f)}; }
-    /// Lane i: base[offsets[i]].
+    /// Lane i: base[offsets[i]], from eight loads: vgatherdps was slower on the rays'
+    /// records here (AMD Zen 5).
     static VFloat8 gather(const float* base, const std::int32_t* offsets) {
         const auto at = [&](int i) { return base[offsets[i]]; };
         return {_mm256_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7))};

@@ -17,7 +17,8 @@ struct VFloat16 {
 
     static VFloat16 load(const float* p) { return {_mm512_loadu_ps(p)}; }
     static VFloat16 broadcast(float f) { return {_mm512_set1_ps(f)}; }
-    /// Lane i: base[offsets[i]].
+    /// Lane i: base[offsets[i]], from sixteen loads: vgatherdps was slower on the rays'
+    /// records here (AMD Zen 5).
     static VFloat16 gather(const float* base, const std::int32_t* offsets) {
         const auto at = [&](int i) { return base[offsets[i]]; };
         return {_mm512_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8), at(9),

@@ -18,7 +18,8 @@ struct VFloat4 {
     static VFloat4 broadcast(float f) { return {_mm_set1_ps(f)}; }
     /// Lane i: base[offsets[i]] (SSE has no gather: four loads).
     static VFloat4 gather(const float* base, const std::int32_t* offsets) {
-        return {_mm_setr_ps(base[offsets[0]], base[offsets[1]], base[offsets[2]], base[offsets[3]])};
+        const auto at = [&](int i) { return base[offsets[i]]; };
+        return {_mm_setr_ps(at(0), at(1), at(2), at(3))};
     }
     void store(float* p) const { _mm_storeu_ps(p, v); }
     static unsigned bits(Mask m) { return static_cast<unsigned>(_mm_movemask_ps(m.m)); }
