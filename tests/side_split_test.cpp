@@ -77,8 +77,7 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
             std::vector<Triangle> out(tris.size());
             SideSplit split{};
             tbb::task_arena(threads).execute([&] {
-                split = split_by(tris, out.data(),
-                                 [&](const Triangle& t) { return plane.goes_left(t); });
+                split = split_by_plane(tris, out.data(), plane, kBaselineTriangleKernels);
             });
             EXPECT_EQ(split.left_count, left.size()) << where;
             std::vector<std::uint32_t> ids;

@@ -1,12 +1,13 @@
 #pragma once
-// Two-way splits in one pass (dacrt_split.h). split_by places each triangle on its side of
-// a plane through the centroids (the midpoint split) and gathers both sides' bounds on the
-// way, so a node costs one pass over its triangles where the binned split costs two; large
-// nodes place fixed chunks in parallel after counting each chunk's sides (split_in_chunks).
-// split_off_in_place moves a few triangles (a node's large ones) to the end of the node and
-// writes nothing else. Bounds are exact in any order, so every result is that of one pass
-// for any thread count. The tracer runs these passes through TriangleKernels, the baseline's
-// below or its ISA's (simd/triangle_kernels_avx512.cpp), which give the same bits.
+// Two-way splits in one pass (dacrt_split.h). split_by_plane places each triangle on its
+// side of a plane through the centroids (the midpoint split) and gathers both sides' bounds
+// on the way, so a node costs one pass over its triangles where the binned split costs two;
+// large nodes place fixed chunks in parallel after counting each chunk's sides
+// (split_in_chunks). split_off_in_place moves a few triangles (a node's large ones) to the
+// end of the node and writes nothing else. Bounds are exact in any order, so every result
+// is that of one pass for any thread count. The tracer runs these passes through
+// TriangleKernels, the baseline's below or its ISA's (simd/triangle_kernels_avx512.cpp),
+// which give the same bits.
 
 #include <immintrin.h>
 
@@ -75,7 +76,7 @@ private:
 /// come in runs of one side (on the full dragon the side changes at 5% of the triangles, on
 /// the 11k-triangle one at 22%), and each side's bounds then stay in registers. The
 /// branch-free form before it (the bounds in four sets in memory, the slot by arithmetic)
-/// took 3.0 ns a triangle in cache where this takes 0.85 (split_by alone, one thread).
+/// took 3.0 ns a triangle in cache where this takes 0.85 (the split alone, one thread).
 class SideAccumulator {
 public:
     void add(const Triangle& t, bool left) {
@@ -99,7 +100,7 @@ private:
     SseSide left_, right_;
 };
 
-/// How split_by divided a node's triangles.
+/// How a split divided a node's triangles.
 struct SideSplit {
     std::size_t left_count;
     NodeBounds left, right;
@@ -130,7 +131,7 @@ void scan_right(std::span<const Triangle> tris, std::size_t begin, std::size_t e
 /// Moves the triangles that a scan picks to the end of `tris`, in place, when there are
 /// between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
 /// triangle (in parallel chunks when there are many) and only the moved ones are written:
-/// isolating a node's few large triangles this way costs a read of the node, where split_by
+/// isolating a node's few large triangles this way costs a read of the node, where a split
 /// would write all of it to move a handful. The moves depend on the chunks' findings in
 /// chunk order only, so the result is the same for any thread count. Nothing is moved, and
 /// nothing returned, when none or too many go right. scan(begin, end, max_right, out) scans
@@ -260,21 +261,6 @@ SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Plac
         split.right.extend(part.right);
     }
     return split;
-}
-
-/// Writes `tris` to `out` (as many) by split_in_chunks, testing one triangle at a time.
-template <typename GoesLeft>
-SideSplit split_by(std::span<const Triangle> tris, Triangle* out, const GoesLeft& goes_left) {
-    return split_in_chunks(
-        tris.size(),
-        [&](std::size_t begin, std::size_t end) {
-            std::size_t left = 0;
-            for (std::size_t i = begin; i < end; ++i) left += goes_left(tris[i]) ? 1 : 0;
-            return left;
-        },
-        [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
-            return place_with_bounds(tris, begin, end, goes_left, out, left, right);
-        });
 }
 
 /// The passes over a run of a node's triangles, per ISA; every ISA's give the same bits
