@@ -306,7 +306,8 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     const simd::RayStream records = buffers.records.view(rays.size());
     ParallelDacrt tracer(scene, options, keys, buffers);
     const simd::Kernels& kernels = tracer.kernels();
-    constexpr std::size_t kChunk = 8192;  // a multiple of kMaxLanes, as load_rays needs
+    constexpr std::size_t kChunk = 8192;
+    static_assert(kChunk % simd::kMaxLanes == 0, "load_rays stores whole vectors");
     const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
     std::vector<std::array<std::size_t, 3>> chunk_positive(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {

@@ -1,10 +1,10 @@
 #pragma once
 // The two per-ray passes at the ends of a trace, written once against a vector type V:
 // loading the caller's rays into the stream and the keys, and turning each ray's winning key
-// into its hit. Both read the caller's Ray records with gathers (W records at a time), so
-// the tests of every field run W lanes wide and without branches; on dense primary rays of a
-// small scene the two passes took about a third of the frame as scalar loops. Include it only
-// after the vector type, inside the target region of its ISA.
+// into its hit. Both read W of the caller's Ray records at a time, a field across all lanes
+// with one gather, so that the tests of every field run W lanes wide and without branches;
+// on dense primary rays of a small scene the two passes took about a quarter of the frame as
+// scalar loops. Include it only after the vector type, inside the target region of its ISA.
 
 #include <algorithm>
 #include <array>
@@ -20,28 +20,38 @@
 
 namespace glint::simd {
 
-inline constexpr std::int32_t kRayFloats = sizeof(Ray) / sizeof(float);
+inline constexpr std::size_t kRayFloats = sizeof(Ray) / sizeof(float);
 static_assert(sizeof(Ray) == kRayFloats * sizeof(float), "Ray is a record of floats");
 
-/// Offsets in floats of rays [base, base + W) of `count` from base's record, for gathers: a
-/// lane past the last ray reads the first one again, so nothing is read past the array.
+// The places of a Ray's fields in its record, in floats, for V::gather.
+inline constexpr std::size_t kOriginAt = offsetof(Ray, origin) / sizeof(float);
+inline constexpr std::size_t kDirectionAt = offsetof(Ray, direction) / sizeof(float);
+inline constexpr std::size_t kTnearAt = offsetof(Ray, tnear) / sizeof(float);
+inline constexpr std::size_t kTfarAt = offsetof(Ray, tfar) / sizeof(float);
+static_assert(sizeof(Vec3) == 3 * sizeof(float), "x, y, z follow each other");
+
+/// The records of rays [base, base + W) of `rays`, for gathers: a lane past the last ray
+/// reads the first one again, so nothing is read past the array.
 template <int W>
-std::array<std::int32_t, W> ray_offsets(std::size_t count) {
-    std::array<std::int32_t, W> offsets;
-    for (int lane = 0; lane < W; ++lane) {
-        offsets[lane] = static_cast<std::size_t>(lane) < count ? lane * kRayFloats : 0;
+std::array<const float*, W> ray_lanes(std::span<const Ray> rays, std::size_t base,
+                                      std::size_t end) {
+    std::array<const float*, W> lanes;
+    for (std::size_t lane = 0; lane < W; ++lane) {
+        lanes[lane] = reinterpret_cast<const float*>(&rays[base + lane < end ? base + lane : base]);
     }
-    return offsets;
+    return lanes;
 }
 
-/// Asks for the Ray records of the block 8 blocks after the one at `record`, a cache line at
-/// a time: the lane-by-lane loads of a block start few requests at once, and with this
+/// Asks for the Ray records of the block 8 blocks after the one at rays[base], a cache line
+/// at a time: the lane-by-lane loads of a block start few requests at once, and with this
 /// the loading pass took a third less time on dragon-room:4's primary rays.
 template <int W>
-void prefetch_blocks_ahead(const float* record) {
-    constexpr int kFloatsPerLine = 16;
-    for (int line = 0; line < W * kRayFloats; line += kFloatsPerLine) {
-        __builtin_prefetch(record + 8 * W * kRayFloats + line);
+void prefetch_blocks_ahead(std::span<const Ray> rays, std::size_t base) {
+    constexpr std::size_t kAhead = 8 * W, kFloatsPerLine = 16;
+    if (base + kAhead + W > rays.size()) return;
+    const float* record = reinterpret_cast<const float*>(rays.data() + base + kAhead);
+    for (std::size_t line = 0; line < W * kRayFloats; line += kFloatsPerLine) {
+        __builtin_prefetch(record + line);
     }
 }
 
@@ -51,22 +61,16 @@ std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t
                                           std::atomic<std::uint64_t>* keys) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
-    const auto full = ray_offsets<W>(W);
     std::array<std::size_t, 3> positive = {};
     alignas(64) float key_t_lanes[W];
     for (std::size_t base = begin; base < end; base += W) {
         const std::size_t count = std::min<std::size_t>(W, end - base);
-        const auto tail = count < W ? ray_offsets<W>(count) : full;
-        const float* record = reinterpret_cast<const float*>(rays.data() + base);
-        prefetch_blocks_ahead<W>(record);
-        const auto field = [&](std::size_t offset) {
-            return V::gather(record + offset / sizeof(float), tail.data());
-        };
-        const V o[3] = {field(offsetof(Ray, origin.x)), field(offsetof(Ray, origin.y)),
-                        field(offsetof(Ray, origin.z))};
-        const V d[3] = {field(offsetof(Ray, direction.x)), field(offsetof(Ray, direction.y)),
-                        field(offsetof(Ray, direction.z))};
-        const V tnear = field(offsetof(Ray, tnear)), tfar = field(offsetof(Ray, tfar));
+        prefetch_blocks_ahead<W>(rays, base);
+        const auto lanes = ray_lanes<W>(rays, base, end);
+        const auto field = [&](std::size_t offset) { return V::gather(lanes.data(), offset); };
+        const V o[3] = {field(kOriginAt), field(kOriginAt + 1), field(kOriginAt + 2)};
+        const V d[3] = {field(kDirectionAt), field(kDirectionAt + 1), field(kDirectionAt + 2)};
+        const V tnear = field(kTnearAt), tfar = field(kTfarAt);
         // ray_is_traceable, lane by lane: |x| < inf fails for infinities and NaN.
         auto finite = abs(tnear) < inf;
         auto nonzero = abs(d[0]) > zero;
@@ -76,8 +80,8 @@ std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t
         }
         const auto traceable = mask_and(mask_and(finite, nonzero), tnear <= tfar);
         const unsigned valid = (1u << count) - 1;
-        // Whole vectors: the lanes past the chunk land past the stream's last ray (its slack)
-        // or on records the next block of this chunk writes.
+        // Whole vectors: only the stream's last block has lanes past `end`, and they land in
+        // the stream's slack.
         for (int axis = 0; axis < 3; ++axis) {
             o[axis].store(out.fields[RayField::ox + axis] + base);
             d[axis].store(out.fields[RayField::dx + axis] + base);
@@ -101,10 +105,8 @@ void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t 
                       const std::atomic<std::uint64_t>* keys, const IntersectTriangle* by_id,
                       Hit* hits) {
     constexpr int W = V::kWidth;
-    constexpr std::int32_t kTriangleFloats = sizeof(IntersectTriangle) / sizeof(float);
     const V zero = V::broadcast(0.0f);
-    const auto full = ray_offsets<W>(W);
-    alignas(64) std::int32_t triangle_offsets[W];
+    const float* triangle_lanes[W];
     alignas(64) float t_out[W], u_out[W], v_out[W];
     std::uint32_t prims[W];
     for (std::size_t base = begin; base < end; base += W) {
@@ -117,23 +119,18 @@ void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t 
                     : kMissPrim;
             prims[lane] = prim;
             // A miss's lane computes on triangle 0 and is not stored.
-            triangle_offsets[lane] =
-                prim == kMissPrim ? 0 : static_cast<std::int32_t>(prim) * kTriangleFloats;
+            triangle_lanes[lane] =
+                reinterpret_cast<const float*>(by_id + (prim == kMissPrim ? 0 : prim));
             any_hit = any_hit || prim != kMissPrim;
         }
         if (any_hit) {
-            const auto tail = count < W ? ray_offsets<W>(count) : full;
-            const float* record = reinterpret_cast<const float*>(rays.data() + base);
-            prefetch_blocks_ahead<W>(record);
-            const auto ray = [&](std::size_t offset) {
-                return V::gather(record + offset / sizeof(float), tail.data());
-            };
-            const float* tri = reinterpret_cast<const float*>(by_id);
-            const auto vertex = [&](int k) { return V::gather(tri + k, triangle_offsets); };
-            const V ox = ray(offsetof(Ray, origin.x)), oy = ray(offsetof(Ray, origin.y)),
-                    oz = ray(offsetof(Ray, origin.z));
-            const V dx = ray(offsetof(Ray, direction.x)), dy = ray(offsetof(Ray, direction.y)),
-                    dz = ray(offsetof(Ray, direction.z));
+            prefetch_blocks_ahead<W>(rays, base);
+            const auto lanes = ray_lanes<W>(rays, base, end);
+            const auto ray = [&](std::size_t offset) { return V::gather(lanes.data(), offset); };
+            // v0, e1, e2: nine floats (IntersectTriangle).
+            const auto vertex = [&](std::size_t k) { return V::gather(triangle_lanes, k); };
+            const V ox = ray(kOriginAt), oy = ray(kOriginAt + 1), oz = ray(kOriginAt + 2);
+            const V dx = ray(kDirectionAt), dy = ray(kDirectionAt + 1), dz = ray(kDirectionAt + 2);
             const V v0x = vertex(0), v0y = vertex(1), v0z = vertex(2);
             const V e1x = vertex(3), e1y = vertex(4), e1z = vertex(5);
             const V e2x = vertex(6), e2y = vertex(7), e2z = vertex(8);

@@ -3,6 +3,7 @@
 
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace glint::simd {
@@ -16,10 +17,10 @@ struct VFloat8 {
 
     static VFloat8 load(const float* p) { return {_mm256_loadu_ps(p)}; }
     static VFloat8 broadcast(float f) { return {_mm256_set1_ps(f)}; }
-    /// Lane i: base[offsets[i]], from eight loads: vgatherdps was slower on the rays'
+    /// Lane i: lanes[i][offset], from eight loads: vgatherdps was slower on the rays'
     /// records here (AMD Zen 5).
-    static VFloat8 gather(const float* base, const std::int32_t* offsets) {
-        const auto at = [&](int i) { return base[offsets[i]]; };
+    static VFloat8 gather(const float* const* lanes, std::size_t offset) {
+        const auto at = [&](int i) { return lanes[i][offset]; };
         return {_mm256_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7))};
     }
     void store(float* p) const { _mm256_storeu_ps(p, v); }

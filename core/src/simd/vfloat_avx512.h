@@ -4,7 +4,7 @@
 
 #include <immintrin.h>
 
-#include <cstdint>
+#include <cstddef>
 
 namespace glint::simd {
 
@@ -17,10 +17,10 @@ struct VFloat16 {
 
     static VFloat16 load(const float* p) { return {_mm512_loadu_ps(p)}; }
     static VFloat16 broadcast(float f) { return {_mm512_set1_ps(f)}; }
-    /// Lane i: base[offsets[i]], from sixteen loads: vgatherdps was slower on the rays'
+    /// Lane i: lanes[i][offset], from sixteen loads: vgatherdps was slower on the rays'
     /// records here (AMD Zen 5).
-    static VFloat16 gather(const float* base, const std::int32_t* offsets) {
-        const auto at = [&](int i) { return base[offsets[i]]; };
+    static VFloat16 gather(const float* const* lanes, std::size_t offset) {
+        const auto at = [&](int i) { return lanes[i][offset]; };
         return {_mm512_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8), at(9),
                                at(10), at(11), at(12), at(13), at(14), at(15))};
     }

@@ -2,6 +2,7 @@
 // One lane, for the scalar path: the same interface as the SIMD wrappers.
 
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 
 namespace glint::simd {
@@ -13,9 +14,9 @@ struct VFloat1 {
 
     static VFloat1 load(const float* p) { return {*p}; }
     static VFloat1 broadcast(float f) { return {f}; }
-    /// Lane i: base[offsets[i]].
-    static VFloat1 gather(const float* base, const std::int32_t* offsets) {
-        return {base[offsets[0]]};
+    /// Lane i: lanes[i][offset].
+    static VFloat1 gather(const float* const* lanes, std::size_t offset) {
+        return {lanes[0][offset]};
     }
     void store(float* p) const { *p = v; }
     static unsigned bits(Mask m) { return m ? 1u : 0u; }

@@ -3,6 +3,7 @@
 
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace glint::simd {
@@ -16,9 +17,9 @@ struct VFloat4 {
 
     static VFloat4 load(const float* p) { return {_mm_loadu_ps(p)}; }
     static VFloat4 broadcast(float f) { return {_mm_set1_ps(f)}; }
-    /// Lane i: base[offsets[i]] (SSE has no gather: four loads).
-    static VFloat4 gather(const float* base, const std::int32_t* offsets) {
-        const auto at = [&](int i) { return base[offsets[i]]; };
+    /// Lane i: lanes[i][offset] (SSE has no gather: four loads).
+    static VFloat4 gather(const float* const* lanes, std::size_t offset) {
+        const auto at = [&](int i) { return lanes[i][offset]; };
         return {_mm_setr_ps(at(0), at(1), at(2), at(3))};
     }
     void store(float* p) const { _mm_storeu_ps(p, v); }
