@@ -29,37 +29,20 @@ std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (std::size_t i = 0; i < rays.size(); ++i) {
         Ray& r = rays[i];
+        // clang-format off
         switch (i % 13) {
-            case 1:
-                r.origin.y = nan;
-                break;
-            case 2:
-                r.direction.z = kInfinity;
-                break;
-            case 3:
-                r.direction = {0, 0, 0};
-                break;
-            case 4:
-                r.tnear = 2.0f, r.tfar = 1.0f;
-                break;
-            case 5:
-                r.tfar = nan;
-                break;
-            case 6:
-                r.tnear = -0.0f, r.tfar = -0.0f;
-                break;  // traceable; the key's t is +0
-            case 7:
-                r.tfar = 3.5f;
-                break;
-            case 8:
-                r.direction = {-r.direction.x, -0.0f, r.direction.z};
-                break;
-            case 9:
-                r.tnear = -kInfinity;
-                break;
-            default:
-                break;
+            case 1: r.origin.y = nan; break;
+            case 2: r.direction.z = kInfinity; break;
+            case 3: r.direction = {0, 0, 0}; break;
+            case 4: r.tnear = 2.0f, r.tfar = 1.0f; break;
+            case 5: r.tfar = nan; break;
+            case 6: r.tnear = -0.0f, r.tfar = -0.0f; break;  // traceable; the key's t is +0
+            case 7: r.tfar = 3.5f; break;
+            case 8: r.direction = {-r.direction.x, -0.0f, r.direction.z}; break;
+            case 9: r.tnear = -kInfinity; break;
+            default: break;
         }
+        // clang-format on
     }
     return rays;
 }
