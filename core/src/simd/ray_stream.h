@@ -40,7 +40,8 @@ struct RayStream {
 
 /// Writes `r` as record i of `s`, under the id given: what the filters and leaves read. An
 /// untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it never
-/// reaches a leaf.
+/// reaches a leaf. This is the record's statement, one ray at a time; the tracer loads its
+/// streams with the ISA's load_rays kernel (kernels.h), which writes the same bits.
 inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint32_t ray_id) {
     const bool traceable = ray_is_traceable(r);
     const float values[kRayFields] = {r.origin.x,    r.origin.y,    r.origin.z,
