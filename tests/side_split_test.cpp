@@ -135,7 +135,8 @@ TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
                 is_large.half = half;
                 std::vector<Triangle> expected = *tris, actual = *tris;
                 const std::size_t max_right = std::max<std::size_t>(count / 4, 1);
-                const auto a = split_off_in_place(std::span(expected), is_large, max_right);
+                const auto a = split_off_large(std::span(expected), is_large, max_right,
+                                               kBaselineTriangleKernels);
                 const auto b = split_off_large(std::span(actual), is_large, max_right, avx512);
                 ASSERT_EQ(a.has_value(), b.has_value()) << count << " triangles, half " << half;
                 if (a) {
@@ -190,7 +191,10 @@ TEST(SideSplit, SplitsOffTheLargeTrianglesInPlaceForAnyThreadCount) {
             std::vector<Triangle> moved = tris;
             std::optional<SideSplit> split;
             tbb::task_arena(threads).execute(
-                [&] { split = split_off_in_place(std::span(moved), is_large, large.size()); });
+                [&] {
+                    split = split_off_large(std::span(moved), is_large, large.size(),
+                                            kBaselineTriangleKernels);
+                });
             ASSERT_TRUE(split.has_value()) << where;
             EXPECT_EQ(split->left_count, boundary) << where;
             for (std::size_t i = 0; i < moved.size(); ++i) {
@@ -230,10 +234,13 @@ TEST(SideSplit, SplitsOffNothingWhenNoneOrTooManyQualify) {
     for (int threads : {1, 2}) {
         std::vector<Triangle> tris = flat.triangles;
         tbb::task_arena(threads).execute([&] {
-            EXPECT_FALSE(split_off_in_place(std::span(tris), is_large, large - 1).has_value());
-            EXPECT_FALSE(
-                split_off_in_place(std::span(tris), [](const Triangle&) { return false; }, large)
-                    .has_value());
+            EXPECT_FALSE(split_off_large(std::span(tris), is_large, large - 1,
+                                         kBaselineTriangleKernels)
+                             .has_value());
+            LargeTest none = is_large;
+            none.half = kInfinity;  // no extent is larger
+            EXPECT_FALSE(split_off_large(std::span(tris), none, large, kBaselineTriangleKernels)
+                             .has_value());
         });
         EXPECT_EQ(ids_of(tris), ids_of(flat.triangles)) << threads << " threads: triangles moved";
     }

@@ -3,8 +3,8 @@
 // side of a plane through the centroids (the midpoint split) and gathers both sides' bounds
 // on the way, so a node costs one pass over its triangles where the binned split costs two;
 // large nodes place fixed chunks in parallel after counting each chunk's sides
-// (split_in_chunks). split_off_in_place moves a few triangles (a node's large ones) to the
-// end of the node and writes nothing else. Bounds are exact in any order, so every result
+// (split_in_chunks). split_off_in_place_by moves a few triangles (a node's large ones) to
+// the end of the node and writes nothing else. Bounds are exact in any order, so every result
 // is that of one pass for any thread count. The tracer runs these passes through
 // TriangleKernels, the baseline's below or its ISA's (simd/triangle_kernels_avx512.cpp),
 // which give the same bits.
@@ -106,7 +106,7 @@ struct SideSplit {
     NodeBounds left, right;
 };
 
-/// What a scan for split_off_in_place found in a run of triangles: both sides' bounds, how
+/// What a scan for split_off_in_place_by found in a run of triangles: both sides' bounds, how
 /// many go right, and the indices (in the node) of the first max_right that do.
 struct RightScan {
     SideSplit sides{0, {}, {}};
@@ -178,17 +178,6 @@ std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::si
         std::swap(tris[slot], tris[right[mover++]]);
     }
     return split;
-}
-
-/// split_off_in_place_by with any test of a triangle, one triangle at a time.
-template <typename GoesRight>
-std::optional<SideSplit> split_off_in_place(std::span<Triangle> tris, const GoesRight& goes_right,
-                                            std::size_t max_right) {
-    return split_off_in_place_by(
-        tris, max_right,
-        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
-            scan_right(tris, begin, end, goes_right, max, out);
-        });
 }
 
 /// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
