@@ -64,6 +64,32 @@ constexpr GroupMasks kMasks;
 // The group's four triangles in reverse order.
 __m512i reversed(__m512i v) { return _mm512_shuffle_i64x2(v, v, _MM_SHUFFLE(0, 1, 2, 3)); }
 
+// A group of four triangles and what every pass needs of it, in 16-bit lanes 0-2 of each
+// 128-bit lane: lo + hi (centroid2) and hi - lo (the extent).
+struct Group {
+    __m512i v, centroid2, extent;
+
+    explicit Group(__m512i triangles) : v(triangles) {
+        const __m512i hi = _mm512_bsrli_epi128(v, 6);
+        centroid2 = _mm512_add_epi16(v, hi);
+        extent = _mm512_sub_epi16(hi, v);
+    }
+};
+
+// Calls f(group, valid, first) for the groups of four of `tris` in order: `valid` has a bit
+// for each of the group's triangles (all four but in the last group), `first` is the index of
+// its first triangle. The last group's missing triangles are zero.
+template <typename F>
+void for_each_group(std::span<const Triangle> tris, const F& f) {
+    const std::size_t n = tris.size(), whole = n / 4 * 4;
+    for (std::size_t i = 0; i < whole; i += 4)
+        f(Group(_mm512_loadu_si512(tris.data() + i)), 15u, i);
+    if (whole < n) {
+        const unsigned valid = (1u << (n - whole)) - 1;
+        f(Group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole)), valid, whole);
+    }
+}
+
 // What every group of a pass needs of the plane.
 struct Plane {
     __mmask32 axis_words;  // lane `axis` of each triangle
@@ -75,7 +101,6 @@ struct Plane {
           threshold(_mm512_set1_epi16(static_cast<short>(
               static_cast<std::uint16_t>(std::min<std::uint32_t>(plane.threshold(), 65535))))) {}
 
-    __m512i centroid2(__m512i v) const { return _mm512_add_epi16(v, _mm512_bsrli_epi128(v, 6)); }
     // The bits of the triangles whose centroid2 is below the threshold.
     unsigned left_of(__m512i centroid2) const {
         return _pext_u32(_mm512_mask_cmplt_epu16_mask(axis_words, centroid2, threshold),
@@ -97,21 +122,22 @@ struct Side {
           centroid_max(_mm512_setzero_si512()),
           extent_max(_mm512_setzero_si512()) {}
 
-    void add_all(__m512i v, __m512i centroid2, __m512i extent) {
-        lo_min = _mm512_min_epu16(lo_min, v);
-        hi_max = _mm512_max_epu16(hi_max, v);
-        centroid_min = _mm512_min_epu16(centroid_min, centroid2);
-        centroid_max = _mm512_max_epu16(centroid_max, centroid2);
-        extent_max = _mm512_max_epu16(extent_max, extent);
+    void add_all(const Group& g) {
+        lo_min = _mm512_min_epu16(lo_min, g.v);
+        hi_max = _mm512_max_epu16(hi_max, g.v);
+        centroid_min = _mm512_min_epu16(centroid_min, g.centroid2);
+        centroid_max = _mm512_max_epu16(centroid_max, g.centroid2);
+        extent_max = _mm512_max_epu16(extent_max, g.extent);
         count += 4;
     }
-    void add(__m512i v, __m512i centroid2, __m512i extent, unsigned which) {
+    // The triangles of `which` (bits) only.
+    void add(const Group& g, unsigned which) {
         const __mmask32 m = kMasks.words[which];
-        lo_min = _mm512_mask_min_epu16(lo_min, m, lo_min, v);
-        hi_max = _mm512_mask_max_epu16(hi_max, m, hi_max, v);
-        centroid_min = _mm512_mask_min_epu16(centroid_min, m, centroid_min, centroid2);
-        centroid_max = _mm512_mask_max_epu16(centroid_max, m, centroid_max, centroid2);
-        extent_max = _mm512_mask_max_epu16(extent_max, m, extent_max, extent);
+        lo_min = _mm512_mask_min_epu16(lo_min, m, lo_min, g.v);
+        hi_max = _mm512_mask_max_epu16(hi_max, m, hi_max, g.v);
+        centroid_min = _mm512_mask_min_epu16(centroid_min, m, centroid_min, g.centroid2);
+        centroid_max = _mm512_mask_max_epu16(centroid_max, m, centroid_max, g.centroid2);
+        extent_max = _mm512_mask_max_epu16(extent_max, m, extent_max, g.extent);
         count += static_cast<std::size_t>(std::popcount(which));
     }
 
@@ -143,17 +169,10 @@ struct Side {
 
 std::size_t count_left_of_plane_avx512(std::span<const Triangle> tris, const SplitPlane& split) {
     const Plane plane(split);
-    const std::size_t n = tris.size(), whole = n / 4 * 4;
     std::size_t left = 0;
-    for (std::size_t i = 0; i < whole; i += 4) {
-        const __m512i v = _mm512_loadu_si512(tris.data() + i);
-        left += static_cast<std::size_t>(std::popcount(plane.left_of(plane.centroid2(v))));
-    }
-    if (whole < n) {
-        const unsigned valid = (1u << (n - whole)) - 1;
-        const __m512i v = _mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole);
-        left += static_cast<std::size_t>(std::popcount(plane.left_of(plane.centroid2(v)) & valid));
-    }
+    for_each_group(tris, [&](const Group& g, unsigned valid, std::size_t) {
+        left += static_cast<std::size_t>(std::popcount(plane.left_of(g.centroid2) & valid));
+    });
     return left;
 }
 
@@ -161,26 +180,24 @@ SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane
                                 Triangle* out, std::size_t left, std::size_t right) {
     const Plane plane(split);
     Side left_side, right_side;
-    // A group of `valid` triangles (bits), the others of v zero.
-    const auto place_group = [&](__m512i v, unsigned valid) {
-        const __m512i centroid2 = plane.centroid2(v);
-        const __m512i extent = _mm512_sub_epi16(_mm512_bsrli_epi128(v, 6), v);
-        const unsigned to_left = plane.left_of(centroid2) & valid;
+    for_each_group(tris, [&](const Group& g, unsigned valid, std::size_t) {
+        const __m512i v = g.v;
+        const unsigned to_left = plane.left_of(g.centroid2) & valid;
         const unsigned to_right = valid & ~to_left;
         if (valid == 15 && to_left == 15) {
-            left_side.add_all(v, centroid2, extent);
+            left_side.add_all(g);
             _mm512_storeu_si512(out + left, v);
             left += 4;
             return;
         }
         if (valid == 15 && to_right == 15) {
-            right_side.add_all(v, centroid2, extent);
+            right_side.add_all(g);
             right -= 4;
             _mm512_storeu_si512(out + right, reversed(v));
             return;
         }
-        left_side.add(v, centroid2, extent, to_left);
-        right_side.add(v, centroid2, extent, to_right);
+        left_side.add(g, to_left);
+        right_side.add(g, to_right);
         const auto left_count = static_cast<unsigned>(std::popcount(to_left));
         const auto right_count = static_cast<unsigned>(std::popcount(to_right));
         _mm512_mask_storeu_epi64(out + left, kMasks.qwords[(1u << left_count) - 1],
@@ -190,73 +207,47 @@ SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane
         _mm512_mask_storeu_epi64(
             out + right, kMasks.qwords[(1u << right_count) - 1],
             _mm512_maskz_compress_epi64(kMasks.qwords[kMasks.reversed[to_right]], reversed(v)));
-    };
-    const std::size_t n = tris.size(), whole = n / 4 * 4;
-    for (std::size_t i = 0; i < whole; i += 4) place_group(_mm512_loadu_si512(tris.data() + i), 15);
-    if (whole < n) {
-        const unsigned valid = (1u << (n - whole)) - 1;
-        place_group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole), valid);
-    }
+    });
     return {left_side.count, left_side.finish(), right_side.finish()};
 }
 
 // scan_right by a LargeTest: extent on its axis above `half`. The extent is a whole number
 // of steps, so above half means above floor(half).
-void scan_large_avx512(std::span<const Triangle> tris, std::size_t first,
-                       const LargeTest& is_large, std::size_t max_right, RightScan& out) {
+void scan_large_avx512(std::span<const Triangle> tris, std::size_t first, const LargeTest& is_large,
+                       std::size_t max_right, RightScan& out) {
     const __mmask32 axis_words = 0x01010101u << is_large.axis;
-    const __m512i floor_half = _mm512_set1_epi16(static_cast<short>(static_cast<std::uint16_t>(
-        std::min(std::floor(std::max(is_large.half, 0.0f)), 65535.0f))));
+    const __m512i floor_half = _mm512_set1_epi16(static_cast<short>(
+        static_cast<std::uint16_t>(std::min(std::floor(std::max(is_large.half, 0.0f)), 65535.0f))));
     Side small_side, large_side;
-    const auto scan_group = [&](__m512i v, unsigned valid, std::size_t index) {
-        const __m512i centroid2 = _mm512_add_epi16(v, _mm512_bsrli_epi128(v, 6));
-        const __m512i extent = _mm512_sub_epi16(_mm512_bsrli_epi128(v, 6), v);
+    for_each_group(tris, [&](const Group& g, unsigned valid, std::size_t index) {
         const unsigned large =
-            _pext_u32(_mm512_mask_cmpgt_epu16_mask(axis_words, extent, floor_half), axis_words) &
+            _pext_u32(_mm512_mask_cmpgt_epu16_mask(axis_words, g.extent, floor_half), axis_words) &
             valid;
         if (valid == 15 && large == 0) {
-            small_side.add_all(v, centroid2, extent);
+            small_side.add_all(g);
             return;
         }
-        small_side.add(v, centroid2, extent, valid & ~large);
-        large_side.add(v, centroid2, extent, large);
+        small_side.add(g, valid & ~large);
+        large_side.add(g, large);
         for (unsigned bits = large; bits != 0; bits &= bits - 1) {
             if (++out.right_count <= max_right) {
                 const auto k = static_cast<std::size_t>(std::countr_zero(bits));
                 out.right.push_back(first + index + k);
             }
         }
-    };
-    const std::size_t n = tris.size(), whole = n / 4 * 4;
-    for (std::size_t i = 0; i < whole; i += 4) {
-        scan_group(_mm512_loadu_si512(tris.data() + i), 15, i);
-    }
-    if (whole < n) {
-        const unsigned valid = (1u << (n - whole)) - 1;
-        scan_group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole), valid,
-                   whole);
-    }
+    });
     out.sides = {small_side.count, small_side.finish(), large_side.finish()};
 }
 
 NodeBounds bounds_avx512(std::span<const Triangle> tris) {
     Side side;
-    const auto add_group = [&](__m512i v, unsigned valid) {
-        const __m512i shifted = _mm512_bsrli_epi128(v, 6);
-        const __m512i centroid2 = _mm512_add_epi16(v, shifted);
-        const __m512i extent = _mm512_sub_epi16(shifted, v);
+    for_each_group(tris, [&](const Group& g, unsigned valid, std::size_t) {
         if (valid == 15) {
-            side.add_all(v, centroid2, extent);
+            side.add_all(g);
         } else {
-            side.add(v, centroid2, extent, valid);
+            side.add(g, valid);
         }
-    };
-    const std::size_t n = tris.size(), whole = n / 4 * 4;
-    for (std::size_t i = 0; i < whole; i += 4) add_group(_mm512_loadu_si512(tris.data() + i), 15);
-    if (whole < n) {
-        const unsigned valid = (1u << (n - whole)) - 1;
-        add_group(_mm512_maskz_loadu_epi64(kMasks.qwords[valid], tris.data() + whole), valid);
-    }
+    });
     return side.finish();
 }
 
