@@ -48,8 +48,7 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 class TriangleSplitter {
 public:
     TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
-                     const DacrtOptions& options,
-                     const TriangleKernels& kernels = kBaselineTriangleKernels)
+                     const DacrtOptions& options, const TriangleKernels& kernels)
         : arrays_{&first, &second}, options_(options), kernels_(kernels) {}
 
     struct Split {
