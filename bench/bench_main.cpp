@@ -202,7 +202,8 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
     for (auto _ : state) {
         std::fill(best_t.begin(), best_t.end(), kInfinity);
         std::fill(best_prim.begin(), best_prim.end(), std::bit_cast<float>(kMissPrim));
-        kernel(stream, tris, s.flat.intersect.data(), {best_t.data(), best_prim.data()});
+        kernel(stream, simd::RayStarts{}, tris, s.flat.intersect.data(),
+               {best_t.data(), best_prim.data()});
         benchmark::DoNotOptimize(best_prim.data());
     }
     state.counters["pairs_per_s"] = benchmark::Counter(

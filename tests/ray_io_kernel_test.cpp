@@ -1,13 +1,15 @@
 // Every ISA's per-ray passes at the ends of a trace (simd/ray_io_kernel.h) against the
 // scalar statements they replace, bit for bit:
-//  - load_rays against store_ray and the key (tfar, miss), for every kind of untraceable
-//    ray, every tail length of every width and a chunk that does not start at ray 0; the
-//    records before the chunk stay as they were;
+//  - load_rays against store_ray and the key (tfar, miss), and its bounds on tnear against
+//    those of the traceable rays, for every kind of untraceable ray, every tail length of
+//    every width and a chunk that does not start at ray 0; the records before the chunk
+//    stay as they were;
 //  - finish_hits against intersect_moller_trumbore over every triangle (the oracle's
 //    answer, from its key), misses included.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -65,13 +67,14 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                 std::vector<std::atomic<std::uint64_t>> keys(end);
                 for (auto& key : keys) key = 42;
 
-                const auto positive = load_rays(rays, begin, end, out, keys.data());
+                const simd::LoadedRays loaded = load_rays(rays, begin, end, out, keys.data());
 
                 const std::string where = std::string(to_string(isa)) + ", rays [" +
                                           std::to_string(begin) + ", " + std::to_string(end) + ")";
                 simd::RayStreamStorage expected_storage;
                 const simd::RayStream expected = expected_storage.view(end);
                 std::array<std::size_t, 3> expected_positive = {};
+                float least_tnear = kInfinity, greatest_tnear = -kInfinity;
                 for (std::size_t i = 0; i < end; ++i) {
                     if (i < begin) {
                         for (int f = 0; f < simd::kRayFields; ++f)
@@ -87,11 +90,17 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                     const Ray& r = rays[i];
                     const float key_t = ray_is_traceable(r) ? r.tfar + 0.0f : kInfinity;
                     ASSERT_EQ(keys[i], hit_key(key_t, kMissPrim)) << where << ", ray " << i;
+                    if (ray_is_traceable(r)) {
+                        least_tnear = std::min(least_tnear, r.tnear);
+                        greatest_tnear = std::max(greatest_tnear, r.tnear);
+                    }
                     for (int axis = 0; axis < 3; ++axis) {
                         expected_positive[axis] += expected.fields[simd::dx + axis][i] >= 0 ? 1 : 0;
                     }
                 }
-                EXPECT_EQ(positive, expected_positive) << where;
+                EXPECT_EQ(loaded.positive, expected_positive) << where;
+                EXPECT_EQ(loaded.least_tnear, least_tnear) << where;
+                EXPECT_EQ(loaded.greatest_tnear, greatest_tnear) << where;
             }
         }
     }

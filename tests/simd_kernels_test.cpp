@@ -1,13 +1,16 @@
 // Every ISA's kernels against the scalar statements they implement, bit for bit:
 //  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
-//    duplicated triangles, NaN rays and rays that start with an earlier hit;
+//    duplicated triangles, NaN rays and rays that start with an earlier hit; both with
+//    every ray's own tnear read by its id, and with one tnear for all;
 //  - the filters (the partition, and the split into both children at once) against
-//    ray_overlaps_box: the rays kept, their order, the counts of positive directions, every
-//    field moved with its ray, nothing written past the stream.
+//    ray_overlaps_box from the floor of the rays' starts: the rays kept, their order, the
+//    counts of positive directions, every field moved with its ray, nothing written past
+//    the stream.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <random>
 
@@ -27,54 +30,106 @@ simd::RayStream stream_of(std::span<const Ray> rays, simd::RayStreamStorage& sto
     return s;
 }
 
+// The stream of `rays` in reverse order, each under its own id: a leaf that read a ray's
+// tnear by its place in the stream rather than by its id would be caught.
+simd::RayStream reversed_stream_of(std::span<const Ray> rays, simd::RayStreamStorage& storage) {
+    const simd::RayStream s = storage.view(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const std::size_t r = rays.size() - 1 - i;
+        simd::store_ray(s, i, rays[r], static_cast<std::uint32_t>(r));
+    }
+    return s;
+}
+
+// The starts of `rays` as the tracer finds them: from the least and greatest tnear of the
+// traceable ones.
+simd::RayStarts starts_of(std::span<const Ray> rays) {
+    float least = kInfinity, greatest = -kInfinity;
+    for (const Ray& r : rays) {
+        if (!ray_is_traceable(r)) continue;
+        least = std::min(least, r.tnear);
+        greatest = std::max(greatest, r.tnear);
+    }
+    return simd::RayStarts::of(rays, least, greatest);
+}
+
+// One leaf of `ray_count` rays against every triangle of `flat`, from the kernel and from
+// the scalar test. `one_start`: every ray starts at one tnear, which the kernel broadcasts;
+// else each has its own, which the kernel reads by id.
+void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& flat,
+                                     std::size_t ray_count, bool one_start, std::mt19937& rng,
+                                     const std::string& where) {
+    const std::size_t count = flat.triangles.size();
+    auto rays = testing::mixed_rays(flat, ray_count, 1000 * count + ray_count);
+    rays[0].origin.x = std::nanf("");
+    if (one_start) {
+        for (Ray& r : rays) r.tnear = 0.25f;
+    }
+    const simd::RayStarts starts = starts_of(rays);
+    if (one_start) {
+        ASSERT_EQ(starts.by_id, nullptr) << where;
+    }
+    simd::RayStreamStorage storage;
+    const simd::RayStream stream = reversed_stream_of(rays, storage);
+    // In stream order, as the kernel sees them: ray r is at ray_count - 1 - r.
+    std::vector<float> best_t(ray_count + simd::kMaxLanes), best_prim(best_t.size());
+    std::vector<Hit> expected(ray_count);
+    for (std::size_t r = 0; r < ray_count; ++r) {
+        const std::size_t at = ray_count - 1 - r;
+        // Each ray starts from its record's tfar, as in the tracer: -inf for an untraceable
+        // one (a root that is a leaf gets them), which must miss.
+        const bool traceable = ray_is_traceable(rays[r]);
+        expected[r] = Hit{kMissPrim, stream.fields[simd::tfar][at]};
+        if (traceable && r % 5 == 1) {  // an earlier hit that some triangles beat
+            expected[r] = Hit{static_cast<std::uint32_t>(rng() % count), 1.5f, 0, 0};
+        }
+        best_t[at] = expected[r].t;
+        best_prim[at] = std::bit_cast<float>(expected[r].prim);
+        if (!traceable) continue;
+        for (std::uint32_t id = 0; id < count; ++id) {
+            intersect_moller_trumbore(rays[r].origin, rays[r].direction, rays[r].tnear,
+                                      flat.intersect[id], id, expected[r]);
+        }
+    }
+    kernel(stream, starts, flat.triangles, flat.intersect.data(),
+           {best_t.data(), best_prim.data()});
+    for (std::size_t r = 0; r < ray_count; ++r) {
+        const std::size_t at = ray_count - 1 - r;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(best_t[at]),
+                  std::bit_cast<std::uint32_t>(expected[r].t))
+            << where << ", ray " << r << " of " << ray_count;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(best_prim[at]), expected[r].prim)
+            << where << ", ray " << r << " of " << ray_count;
+    }
+}
+
 TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
     std::mt19937 rng(77);
+    // Up to 40 triangles, and across the leaf's batches of simd::kLeafBatch.
+    std::vector<std::size_t> counts;
+    for (std::size_t count = 1; count <= 40; count += (count < 20 ? 1 : 7)) {
+        counts.push_back(count);
+    }
+    for (std::size_t count : {simd::kLeafBatch - 1, simd::kLeafBatch, simd::kLeafBatch + 1,
+                               3 * simd::kLeafBatch + 5}) {
+        counts.push_back(count);
+    }
     int isas_tested = 0;
     for (Isa isa : kIsas) {
         if (!isa_supported(isa)) continue;
         ++isas_tested;
-        const simd::LeafKernel kernel = simd::kernels(isa).leaf;
-        // Up to 40 triangles, and across the leaf's batches of simd::kLeafBatch.
-        std::vector<std::size_t> counts;
-        for (std::size_t count = 1; count <= 40; count += (count < 20 ? 1 : 7)) {
-            counts.push_back(count);
-        }
-        for (std::size_t count : {simd::kLeafBatch - 1, simd::kLeafBatch, simd::kLeafBatch + 1,
-                                   3 * simd::kLeafBatch + 5}) {
-            counts.push_back(count);
-        }
         for (std::size_t count : counts) {
             FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
             // An exact duplicate: the tie rule.
             if (count > 2) flat.intersect[1] = flat.intersect[0];
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
-                auto rays = testing::mixed_rays(flat, ray_count, 1000 * count + ray_count);
-                rays[0].origin.x = std::nanf("");
-                simd::RayStreamStorage storage;
-                const simd::RayStream stream = stream_of(rays, storage);
-                std::vector<float> best_t(ray_count + simd::kMaxLanes), best_prim(best_t.size());
-                std::vector<Hit> expected(ray_count);
-                for (std::size_t r = 0; r < ray_count; ++r) {
-                    expected[r] = Hit{kMissPrim, rays[r].tfar};
-                    if (r % 5 == 1) {  // an earlier hit that some triangles beat and some do not
-                        expected[r] = Hit{static_cast<std::uint32_t>(rng() % count), 1.5f, 0, 0};
-                    }
-                    best_t[r] = expected[r].t;
-                    best_prim[r] = std::bit_cast<float>(expected[r].prim);
-                    if (!ray_is_traceable(rays[r])) continue;  // the tracer never sends these
-                    for (std::uint32_t id = 0; id < count; ++id) {
-                        intersect_moller_trumbore(rays[r].origin, rays[r].direction,
-                                                  rays[r].tnear, flat.intersect[id], id,
-                                                  expected[r]);
-                    }
-                }
-                kernel(stream, flat.triangles, flat.intersect.data(),
-                       {best_t.data(), best_prim.data()});
-                for (std::size_t r = 0; r < ray_count; ++r) {
-                    ASSERT_EQ(std::bit_cast<std::uint32_t>(best_t[r]), std::bit_cast<std::uint32_t>(expected[r].t))
-                        << to_string(isa) << ", " << count << " triangles, ray " << r << " of " << ray_count;
-                    ASSERT_EQ(std::bit_cast<std::uint32_t>(best_prim[r]), expected[r].prim)
-                        << to_string(isa) << ", " << count << " triangles, ray " << r << " of " << ray_count;
+                for (const bool one_start : {false, true}) {
+                    const std::string where = std::string(to_string(isa)) + ", " +
+                                              std::to_string(count) + " triangles" +
+                                              (one_start ? ", one start" : ", own starts");
+                    expect_leaf_matches_scalar_test(simd::kernels(isa).leaf, flat, ray_count,
+                                                    one_start, rng, where);
+                    if (::testing::Test::HasFatalFailure()) return;
                 }
             }
         }
@@ -97,14 +152,13 @@ struct Kept {
     std::array<std::size_t, 3> positive = {};
 };
 
-Kept kept_by_slab_test(const simd::RayStream& s, const Aabb& box) {
+Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
     Kept kept;
     for (std::size_t i = 0; i < s.size; ++i) {
         const Vec3 origin = s.origin(i);
         const Vec3 inv{safe_inverse(s.fields[simd::dx][i]), safe_inverse(s.fields[simd::dy][i]),
                        safe_inverse(s.fields[simd::dz][i])};
-        const bool keep = ray_overlaps_box(origin, inv, s.fields[simd::tnear][i],
-                                           s.fields[simd::tfar][i], box,
+        const bool keep = ray_overlaps_box(origin, inv, tnear, s.fields[simd::tfar][i], box,
                                            box_margin(box) + ray_margin(origin));
         (keep ? kept.ids : kept.dropped).push_back(s.ray_id(i));
         for (int axis = 0; axis < 3; ++axis) {
@@ -161,12 +215,16 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             const simd::RayStream all = stream_of(rays, storage);  // the same arrays, to n + 8
             const std::string where = std::string(to_string(isa)) + ", n " + std::to_string(n);
 
-            const Kept near = kept_by_slab_test(original.first(n), box);
-            const Kept far = kept_by_slab_test(original.first(n), far_box);
-            const simd::FilterResult parted = k.partition(stream, box, box_margin(box), scratch.view(n));
+            // The floor of the rays' starts, or below it (a filter may start from any floor).
+            const float floor = starts_of(std::span(rays).first(n)).floor - float(n % 3) * 0.5f;
+            const Kept near = kept_by_slab_test(original.first(n), floor, box);
+            const Kept far = kept_by_slab_test(original.first(n), floor, far_box);
+            const simd::FilterResult parted =
+                k.partition(stream, floor, box, box_margin(box), scratch.view(n));
             expect_partitioned(stream, all, original, near, parted, true, where + ", partition");
-            const simd::SplitResult split = k.split(stream_for_split, box, box_margin(box),
-                                                    far_box, box_margin(far_box), far_out.view(n));
+            const simd::SplitResult split =
+                k.split(stream_for_split, floor, box, box_margin(box), far_box,
+                        box_margin(far_box), far_out.view(n));
             expect_partitioned(stream_for_split, split_storage.view(n + 8), original, near,
                                split.near, false, where + ", split near");
             ASSERT_EQ(split.far.count, far.ids.size()) << where;

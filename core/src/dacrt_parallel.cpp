@@ -1,10 +1,12 @@
 // The task-parallel divide-and-conquer tracer.
 //
 // Design (docs/tracer.md has the measured trade-offs):
-//  - Rays move as a structure-of-arrays stream of 36-byte records (simd/ray_stream.h). A
+//  - Rays move as a structure-of-arrays stream of 32-byte records (simd/ray_stream.h). A
 //    node partitions its stream in place for the near child with the SIMD filter, recurses,
 //    then partitions the same stream for the far child (each child re-filters the parent's
-//    rays, as in Mora's DACRT), so a serial subtree allocates nothing.
+//    rays, as in Mora's DACRT), so a serial subtree allocates nothing. A record has no
+//    tnear: the filters cull from the least tnear of the trace, and the leaves test each
+//    ray's own (simd::RayStarts).
 //  - The two children of a split share rays, and a ray's closest hit must be shared by
 //    both. Each ray therefore owns one 64-bit atomic key, (t as ordered bits) << 32 | prim,
 //    which any task lowers with an atomic min. The lexicographic order of that key is the
@@ -156,17 +158,16 @@ namespace {
 class ParallelDacrt {
 public:
     ParallelDacrt(const FlatScene& scene, const DacrtOptions& options,
+                  const simd::Kernels& kernels, simd::RayStarts starts,
                   std::span<std::atomic<std::uint64_t>> keys, DacrtWorkspace::Buffers& buffers)
         : scene_(scene),
           options_(options),
-          kernels_(simd::kernels(resolve_isa(options.isa))),
+          kernels_(kernels),
+          starts_(starts),
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
           pool_(buffers.scratch) {}
-
-    /// The kernels of the options' ISA, resolved once per trace.
-    const simd::Kernels& kernels() const { return kernels_; }
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
@@ -211,10 +212,12 @@ public:
             // cull its rays; so the near child's filter must keep every ray (in the stream's
             // tail), and nothing below may discard them.
             const simd::RayStream dropped = scratch.dropped.view(rays.size);
-            const simd::FilterResult near = kernels_.partition(rays, near_box, box_margin(near_box), dropped);
+            const simd::FilterResult near =
+                kernels_.partition(rays, starts_.floor, near_box, box_margin(near_box), dropped);
             recurse(near_begin, near_end, split.array, near_bounds, rays.first(near.count),
                     near.positive, depth + 1, scratch, false);
-            const simd::FilterResult far = kernels_.partition(rays, far_box, box_margin(far_box), dropped);
+            const simd::FilterResult far =
+                kernels_.partition(rays, starts_.floor, far_box, box_margin(far_box), dropped);
             recurse(far_begin, far_end, split.array, far_bounds, rays.first(far.count),
                     far.positive, depth + 1, scratch, false);
             return;
@@ -224,8 +227,9 @@ public:
         // node above that shares it spawned too), so the rays neither child keeps are dropped.
         TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
         const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
-        const simd::SplitResult filtered = kernels_.split(
-            rays, near_box, box_margin(near_box), far_box, box_margin(far_box), far_rays);
+        const simd::SplitResult filtered =
+            kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
+                           box_margin(far_box), far_rays);
         fork_join(
             [&] {
                 recurse(near_begin, near_end, split.array, near_bounds,
@@ -258,7 +262,7 @@ private:
         float* const tfar = rays.fields[simd::tfar];
         std::copy_n(tfar, rays.size, best.t);
         std::fill_n(best.prim, rays.size, std::bit_cast<float>(kMissPrim));
-        kernels_.leaf(rays, triangles, scene_.intersect.data(), best);
+        kernels_.leaf(rays, starts_, triangles, scene_.intersect.data(), best);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;
@@ -276,6 +280,7 @@ private:
     const FlatScene& scene_;
     const DacrtOptions& options_;
     const simd::Kernels kernels_;
+    const simd::RayStarts starts_;
     const std::size_t isa_lanes_;
     std::span<std::atomic<std::uint64_t>> keys_;
     TriangleSplitter splitter_;
@@ -301,30 +306,35 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
     // One key and one record per ray, written in parallel chunks, each of which also counts
-    // its rays along +x, +y, +z (integer sums: the same for any schedule).
+    // its rays along +x, +y, +z and bounds their tnear (integer sums and minima: the same
+    // for any schedule).
+    const simd::Kernels kernels = simd::kernels(resolve_isa(options.isa));
     const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
     const simd::RayStream records = buffers.records.view(rays.size());
-    ParallelDacrt tracer(scene, options, keys, buffers);
-    const simd::Kernels& kernels = tracer.kernels();
     constexpr std::size_t kChunk = 8192;
     static_assert(kChunk % simd::kMaxLanes == 0, "load_rays stores whole vectors");
     const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
-    std::vector<std::array<std::size_t, 3>> chunk_positive(chunks);
+    std::vector<simd::LoadedRays> chunk_loaded(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {
-        chunk_positive[c] = kernels.load_rays(rays, c * kChunk,
-                                              std::min(rays.size(), (c + 1) * kChunk),
-                                              records, keys.data());
+        chunk_loaded[c] = kernels.load_rays(rays, c * kChunk,
+                                            std::min(rays.size(), (c + 1) * kChunk), records,
+                                            keys.data());
     }, 1);
-    std::array<std::size_t, 3> positive = {};
-    for (const auto& counts : chunk_positive) {
-        for (int axis = 0; axis < 3; ++axis) positive[axis] += counts[axis];
+    simd::LoadedRays loaded;
+    for (const simd::LoadedRays& chunk : chunk_loaded) {
+        for (int axis = 0; axis < 3; ++axis) loaded.positive[axis] += chunk.positive[axis];
+        loaded.least_tnear = std::min(loaded.least_tnear, chunk.least_tnear);
+        loaded.greatest_tnear = std::max(loaded.greatest_tnear, chunk.greatest_tnear);
     }
+    ParallelDacrt tracer(
+        scene, options, kernels,
+        simd::RayStarts::of(rays, loaded.least_tnear, loaded.greatest_tnear), keys, buffers);
     const NodeBounds root_bounds =
         copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
-    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, positive, 0,
+    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.positive, 0,
                    buffers.scratch.root(), true);
 
     // Reproduce t, u, v of each winner with the same arithmetic.

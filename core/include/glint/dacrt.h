@@ -59,7 +59,7 @@ struct DacrtOptions {
     /// A node must hold at least this many rays to spawn.
     std::size_t parallel_min_rays = 256;
     /// Splits spawn only this close to the root; each spawn copies the far child's rays, so
-    /// this bounds the extra memory to parallel_max_depth x rays x 36 bytes. A spawned far
+    /// this bounds the extra memory to parallel_max_depth x rays x 32 bytes. A spawned far
     /// child also runs before the near child's hits can cull its rays, so every level of
     /// spawning costs ray-triangle tests: 8 (up to 256 tasks, enough for 16 cores) did 15%
     /// fewer pair tests than 16 on the full dragon's primary rays, and its frames were 4-7%
@@ -120,7 +120,7 @@ private:
     std::unique_ptr<Buffers> buffers_;
 };
 
-/// The task-parallel tracer (oneTBB), with rays moved in memory as 36-byte records (after
+/// The task-parallel tracer (oneTBB), with rays moved in memory as 32-byte records (after
 /// Afra 2012, "Incoherent ray tracing without acceleration structures"). Runs in the caller's
 /// task arena, so a tbb::global_control or task_arena limits its threads. Answers are
 /// bit-identical to trace_dacrt_reference and the oracle for any thread count.

@@ -1,7 +1,8 @@
 #pragma once
 // The ray-box filter, written once against a vector type V (VFloat1/4/8/16): W rays of a
 // stream at a time against a box. Per lane it performs exactly the float operations of
-// ray_overlaps_box (ray_box.h), in the same order, so that every ISA keeps the same rays.
+// ray_overlaps_box (ray_box.h) with tnear = the trace's RayStarts::floor, in the same order,
+// so that every ISA keeps the same rays.
 // The rays kept are packed with compress() and stored at a write cursor; a cursor never
 // passes the block being read, so the in-place partition only overwrites rays it has
 // already loaded. The last block is masked (its loads may read past the stream's end, into
@@ -16,14 +17,15 @@
 
 namespace glint::simd {
 
-/// A box, broadcast.
+/// A box, and where the rays start, broadcast.
 template <typename V>
 struct BoxLanes {
-    V lo[3], hi[3], margin;
-    BoxLanes(const Aabb& box, float box_margin)
+    V lo[3], hi[3], margin, tnear;
+    BoxLanes(const Aabb& box, float box_margin, float tnear_floor)
         : lo{V::broadcast(box.lo.x), V::broadcast(box.lo.y), V::broadcast(box.lo.z)},
           hi{V::broadcast(box.hi.x), V::broadcast(box.hi.y), V::broadcast(box.hi.z)},
-          margin(V::broadcast(box_margin)) {}
+          margin(V::broadcast(box_margin)),
+          tnear(V::broadcast(tnear_floor)) {}
 };
 
 /// A block of W records, one vector per field.
@@ -49,7 +51,7 @@ struct RayBlock {
         const V o[3] = {f[ox], f[oy], f[oz]};
         const V margin = box.margin + V::broadcast(kBoxMarginRelative) *
                                           max(max(abs(o[0]), abs(o[1])), abs(o[2]));
-        V t_enter = f[tnear], t_exit = f[tfar];
+        V t_enter = box.tnear, t_exit = f[tfar];
         for (int axis = 0; axis < 3; ++axis) {
             const V t0 = (box.lo[axis] - margin - o[axis]) * inv[axis];
             const V t1 = (box.hi[axis] + margin - o[axis]) * inv[axis];
@@ -100,9 +102,9 @@ unsigned valid_lanes(std::size_t at, std::size_t n) {
 
 /// The PartitionKernel of kernels.h.
 template <typename V>
-FilterResult partition_rays_with(RayStream rays, const Aabb& box, float box_margin,
-                                 RayStream scratch) {
-    const BoxLanes<V> lanes(box, box_margin);
+FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
+                                 float box_margin, RayStream scratch) {
+    const BoxLanes<V> lanes(box, box_margin, tnear);
     const std::size_t n = rays.size;
     FilterResult kept;
     std::size_t dropped = 0;
@@ -127,9 +129,11 @@ FilterResult partition_rays_with(RayStream rays, const Aabb& box, float box_marg
 
 /// The SplitKernel of kernels.h: one pass for both children.
 template <typename V>
-SplitResult split_rays_with(RayStream rays, const Aabb& near_box, float near_margin,
-                            const Aabb& far_box, float far_margin, RayStream far_out) {
-    const BoxLanes<V> near_lanes(near_box, near_margin), far_lanes(far_box, far_margin);
+SplitResult split_rays_with(RayStream rays, float tnear, const Aabb& near_box,
+                            float near_margin, const Aabb& far_box, float far_margin,
+                            RayStream far_out) {
+    const BoxLanes<V> near_lanes(near_box, near_margin, tnear),
+        far_lanes(far_box, far_margin, tnear);
     const std::size_t n = rays.size;
     SplitResult result;
     for (std::size_t at = 0; at < n; at += V::kWidth) {

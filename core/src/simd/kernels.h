@@ -27,12 +27,13 @@ struct FilterResult {
     std::array<std::size_t, 3> positive = {};
 };
 
-/// Keeps the rays that may hit inside `box` (ray_overlaps_box of ray_box.h, with the
-/// ray's margin added to `box_margin`, and the same arithmetic), moved to the front of
-/// `rays` in their order; the others follow, in their order. `scratch` holds the others
-/// meanwhile: it must be a stream of at least rays.size rays.
-using PartitionKernel = FilterResult (*)(RayStream rays, const Aabb& box, float box_margin,
-                                         RayStream scratch);
+/// Keeps the rays that may hit inside `box` (ray_overlaps_box of ray_box.h from `tnear`,
+/// the trace's RayStarts::floor, with the ray's margin added to `box_margin`, and the same
+/// arithmetic), moved to the front of `rays` in their order; the others follow, in their
+/// order. `scratch` holds the others meanwhile: it must be a stream of at least rays.size
+/// rays.
+using PartitionKernel = FilterResult (*)(RayStream rays, float tnear, const Aabb& box,
+                                         float box_margin, RayStream scratch);
 
 /// Both children's filters in one pass, for a split whose stream is not needed afterwards:
 /// the rays that may hit inside `near_box` are moved to the front of `rays` in their order
@@ -41,8 +42,9 @@ using PartitionKernel = FilterResult (*)(RayStream rays, const Aabb& box, float 
 struct SplitResult {
     FilterResult near, far;
 };
-using SplitKernel = SplitResult (*)(RayStream rays, const Aabb& near_box, float near_margin,
-                                    const Aabb& far_box, float far_margin, RayStream far_out);
+using SplitKernel = SplitResult (*)(RayStream rays, float tnear, const Aabb& near_box,
+                                    float near_margin, const Aabb& far_box, float far_margin,
+                                    RayStream far_out);
 
 /// The closest hit so far of each ray of a leaf, in stream order: t, and the triangle id as
 /// the bits of a float (kMissPrim for none). Arrays of at least rays.size + kMaxLanes.
@@ -51,12 +53,14 @@ struct LeafBest {
     float* prim;
 };
 
-/// Tests every ray of `rays` against every triangle of `triangles` (their data read from
-/// `by_id` by triangle id) and lowers each ray's best (t, prim) under the tie rule of ray.h,
-/// with exactly the arithmetic of intersect_moller_trumbore. The rays sit in the lanes; each
-/// triangle is broadcast, so nothing is transposed.
-using LeafKernel = void (*)(const RayStream& rays, std::span<const Triangle> triangles,
-                            const IntersectTriangle* by_id, LeafBest best);
+/// Tests every ray of `rays`, which start where `starts` says, against every triangle of
+/// `triangles` (their data read from `by_id` by triangle id) and lowers each ray's best
+/// (t, prim) under the tie rule of ray.h, with exactly the arithmetic of
+/// intersect_moller_trumbore. The rays sit in the lanes; each triangle is broadcast, so
+/// nothing is transposed.
+using LeafKernel = void (*)(const RayStream& rays, RayStarts starts,
+                            std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                            LeafBest best);
 
 /// The leaf kernel copies its triangles' data, found by id, into an L1-resident buffer of
 /// this many (6 KB, with their normals) before the rays' blocks test them. A leaf's
@@ -68,15 +72,20 @@ using LeafKernel = void (*)(const RayStream& rays, std::span<const Triangle> tri
 /// leaf's time there (perf).
 inline constexpr std::size_t kLeafBatch = 128;
 
+/// What load_rays found in the rays it loaded.
+struct LoadedRays {
+    std::array<std::size_t, 3> positive = {};  // how many point along +x, +y and +z
+    float least_tnear = kInfinity;             // of the traceable rays (RayStarts::of)
+    float greatest_tnear = -kInfinity;
+};
+
 /// Writes rays[begin, end) as the records [begin, end) of `out`, each with its index as id,
 /// and sets each one's key to (tfar, kMissPrim) (hit_key.h); an untraceable ray gets the
-/// empty interval of store_ray and the key (+inf, kMissPrim). Returns how many of those rays
-/// point along +x, +y and +z. Whole vectors are stored: unless `end` is the stream's end,
-/// end - begin must be a multiple of kMaxLanes.
-using LoadRaysKernel = std::array<std::size_t, 3> (*)(std::span<const Ray> rays,
-                                                      std::size_t begin, std::size_t end,
-                                                      RayStream out,
-                                                      std::atomic<std::uint64_t>* keys);
+/// record of store_ray and the key (+inf, kMissPrim). Whole vectors are stored: unless
+/// `end` is the stream's end, end - begin must be a multiple of kMaxLanes.
+using LoadRaysKernel = LoadedRays (*)(std::span<const Ray> rays, std::size_t begin,
+                                      std::size_t end, RayStream out,
+                                      std::atomic<std::uint64_t>* keys);
 
 /// The hits of rays[begin, end) from their final keys: t, u and v of each winner with
 /// exactly the arithmetic of intersect_moller_trumbore, Hit{} for a miss.

@@ -33,10 +33,23 @@ inline void prefetch_for_leaf(const IntersectTriangle& tri) {
     __builtin_prefetch(p + sizeof(IntersectTriangle) - 1);
 }
 
+/// The tnear of the stream's rays [base, base + W), each read from the caller's ray of its
+/// id; a lane not in `valid` (past the stream's end, where the ids are the slack's) reads
+/// ray 0's.
+template <typename V>
+V own_tnear(const RayStream& rays, std::size_t base, unsigned valid, const Ray* by_id) {
+    const float* lanes[V::kWidth];
+    for (int lane = 0; lane < V::kWidth; ++lane) {
+        const std::uint32_t id = (valid >> lane) & 1 ? rays.ray_id(base + lane) : 0;
+        lanes[lane] = &by_id[id].tnear;
+    }
+    return V::gather(lanes, 0);
+}
+
 // Every ray of `rays` against the triangles of one batch: batch[k] holds the data of
 // triangles[k].
 template <typename V>
-void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
+void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle* batch,
                      std::span<const Triangle> triangles, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     constexpr unsigned kAllLanes = (1u << W) - 1;
@@ -46,7 +59,8 @@ void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
         const auto load = [&](RayField f) { return V::load(rays.fields[f] + base); };
         const V ox = load(RayField::ox), oy = load(RayField::oy), oz = load(RayField::oz);
         const V dx = load(RayField::dx), dy = load(RayField::dy), dz = load(RayField::dz);
-        const V near = load(RayField::tnear);
+        const V near = starts.by_id ? own_tnear<V>(rays, base, valid, starts.by_id)
+                                    : V::broadcast(starts.floor);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
         for (std::size_t k = 0; k < triangles.size(); ++k) {
             const LeafTriangle& tri = batch[k];
@@ -83,8 +97,9 @@ void intersect_batch(const RayStream& rays, const LeafTriangle* batch,
 }
 
 template <typename V>
-void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triangles,
-                         const IntersectTriangle* by_id, LeafBest best) {
+void intersect_leaf_with(const RayStream& rays, RayStarts starts,
+                         std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                         LeafBest best) {
     LeafTriangle batch[kLeafBatch];
     for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
         const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
@@ -95,7 +110,7 @@ void intersect_leaf_with(const RayStream& rays, std::span<const Triangle> triang
             const IntersectTriangle& tri = by_id[triangles[k].id];
             batch[k - first] = {tri.v0, tri.e1, tri.e2, tri.normal()};
         }
-        intersect_batch<V>(rays, batch, triangles.subspan(first, count), best);
+        intersect_batch<V>(rays, starts, batch, triangles.subspan(first, count), best);
     }
 }
 

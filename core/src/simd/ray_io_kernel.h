@@ -56,12 +56,12 @@ void prefetch_blocks_ahead(std::span<const Ray> rays, std::size_t base) {
 }
 
 template <typename V>
-std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t begin,
-                                          std::size_t end, RayStream out,
-                                          std::atomic<std::uint64_t>* keys) {
+LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
+                          RayStream out, std::atomic<std::uint64_t>* keys) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
-    std::array<std::size_t, 3> positive = {};
+    LoadedRays loaded;
+    V least_tnear = inf, greatest_tnear = minus_inf;
     alignas(64) float key_t_lanes[W];
     for (std::size_t base = begin; base < end; base += W) {
         const std::size_t count = std::min<std::size_t>(W, end - base);
@@ -85,11 +85,14 @@ std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t
         for (int axis = 0; axis < 3; ++axis) {
             o[axis].store(out.fields[RayField::ox + axis] + base);
             d[axis].store(out.fields[RayField::dx + axis] + base);
-            positive[axis] += std::popcount(V::bits(d[axis] >= zero) & valid);
+            loaded.positive[axis] += std::popcount(V::bits(d[axis] >= zero) & valid);
         }
-        select(traceable, tnear, inf).store(out.fields[RayField::tnear] + base);
         select(traceable, tfar, minus_inf).store(out.fields[RayField::tfar] + base);
         select(traceable, tfar + zero, inf).store(key_t_lanes);
+        // The lanes past `end` repeat the block's first ray (ray_lanes), so they change
+        // neither bound.
+        least_tnear = min(select(traceable, tnear, inf), least_tnear);
+        greatest_tnear = max(select(traceable, tnear, minus_inf), greatest_tnear);
         float* const ids = out.fields[RayField::id];
         for (std::size_t lane = 0; lane < count; ++lane) {
             const auto i = static_cast<std::uint32_t>(base + lane);
@@ -97,7 +100,14 @@ std::array<std::size_t, 3> load_rays_with(std::span<const Ray> rays, std::size_t
             keys[i].store(hit_key(key_t_lanes[lane], kMissPrim), std::memory_order_relaxed);
         }
     }
-    return positive;
+    alignas(64) float least_lanes[W], greatest_lanes[W];
+    least_tnear.store(least_lanes);
+    greatest_tnear.store(greatest_lanes);
+    for (int lane = 0; lane < W; ++lane) {
+        loaded.least_tnear = std::min(loaded.least_tnear, least_lanes[lane]);
+        loaded.greatest_tnear = std::max(loaded.greatest_tnear, greatest_lanes[lane]);
+    }
+    return loaded;
 }
 
 template <typename V>

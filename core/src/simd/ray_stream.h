@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "glint/ray.h"
@@ -16,12 +17,34 @@
 
 namespace glint::simd {
 
-/// The fields of a ray record: 36 bytes a ray. The id is stored as the bits of a float (the
+/// The fields of a ray record: 32 bytes a ray. The id is stored as the bits of a float (the
 /// kernels only move it), so that every field is moved by the same code. The inverse
 /// directions the slab test needs are not stored: the filter computes them (three vector
 /// divisions a block), which costs less than moving them through every level, since the top
-/// levels' streams do not fit in cache.
-enum RayField { ox, oy, oz, dx, dy, dz, tnear, tfar, id, kRayFields };
+/// levels' streams do not fit in cache. Nor is tnear: see RayStarts.
+enum RayField { ox, oy, oz, dx, dy, dz, tfar, id, kRayFields };
+
+/// Where the rays of a trace start, which their records leave out: every filter moves every
+/// field of every ray it keeps, and a ninth field cost the top levels, which stream their
+/// rays at the memory's bandwidth, an eighth more traffic (dragon-room:4's primary rays
+/// traced 5-8% faster without it; docs/tracer.md). Most traces start every ray at one
+/// tnear (camera and reflection rays do). The filters cull with `floor`, which is no larger
+/// than any traceable ray's tnear, so they keep every ray that they would keep with its own
+/// (and maybe more); the leaves test each ray's own tnear, read from the caller's rays by id
+/// when not every traceable ray starts at `floor`.
+struct RayStarts {
+    float floor = 0;             // finite, so that the empty interval of store_ray stays empty
+    const Ray* by_id = nullptr;  // null when every traceable ray's tnear equals floor
+
+    /// The starts of `rays`, as load_rays finds them: the least and the greatest tnear of
+    /// their traceable rays (+inf and -inf when there are none).
+    static RayStarts of(std::span<const Ray> rays, float least, float greatest) {
+        if (!(least <= greatest)) return {};  // no traceable ray: none can hit
+        // + 0 turns -0 into +0: the two compare alike, and the floor is then the same bits
+        // whichever of them the minimum picked.
+        return {least + 0.0f, least == greatest ? nullptr : rays.data()};
+    }
+};
 
 /// A view of `size` rays; the arrays belong to a RayStreamStorage.
 struct RayStream {
@@ -38,15 +61,16 @@ struct RayStream {
     std::uint32_t ray_id(std::size_t i) const { return std::bit_cast<std::uint32_t>(fields[id][i]); }
 };
 
-/// Writes `r` as record i of `s`, under the id given: what the filters and leaves read. An
-/// untraceable ray gets the empty interval [+inf, -inf], which no filter passes, so it never
-/// reaches a leaf. This is the record's statement, one ray at a time; the tracer loads its
-/// streams with the ISA's load_rays kernel (kernels.h), which writes the same bits.
+/// Writes `r` as record i of `s`, under the id given: what the filters and leaves read (its
+/// tnear is the RayStarts'). An untraceable ray gets tfar = -inf, an interval that no filter
+/// passes whatever the floor, so it never reaches a leaf below the root; and at a leaf no t
+/// is less than -inf, so it hits nothing. This is the record's statement, one ray at a time;
+/// the tracer loads its streams with the ISA's load_rays kernel (kernels.h), which writes the
+/// same bits.
 inline void store_ray(const RayStream& s, std::size_t i, const Ray& r, std::uint32_t ray_id) {
     const bool traceable = ray_is_traceable(r);
     const float values[kRayFields] = {r.origin.x,    r.origin.y,    r.origin.z,
                                       r.direction.x, r.direction.y, r.direction.z,
-                                      traceable ? r.tnear : kInfinity,
                                       traceable ? r.tfar : -kInfinity,
                                       std::bit_cast<float>(ray_id)};
     for (int f = 0; f < kRayFields; ++f) s.fields[f][i] = values[f];
