@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -91,6 +92,35 @@ TEST(TriangleGrid, FlatPointAndHugeScenesStillHoldTheirTriangles) {
                       "huge");
     const TriangleGrid empty = TriangleGrid::covering(Aabb{});
     EXPECT_TRUE(empty.step > 0 && std::isfinite(empty.inv_step));
+}
+
+// The SSE quantisation against its statement, axis by axis in scalar code: the low side
+// rounded down and the high side up, in steps from the origin, clamped to [0, kSteps].
+TEST(TriangleGrid, StepsAreTheBoxRoundedOutwards) {
+    const Aabb scene{{-2, -1, 0.5f}, {3, 1, 0.75f}};
+    const TriangleGrid grid = TriangleGrid::covering(scene);
+    // Inside the scene, and some corners outside it, where the steps clamp.
+    Triangles tris = random_triangles(2000, {0.5f, 0, 0.6f}, 2.0f, 17);
+    tris.push_back({Vec3{-2, -1, 0.5f}, Vec3{3, 1, 0.75f}, Vec3{-2, 1, 0.5f}});  // the corners
+    const auto steps_of = [&](float world, int axis, bool up) {
+        const float offset = (world - grid.origin[axis]) * grid.inv_step;
+        const float clamped = std::min(std::max(offset, 0.0f), TriangleGrid::kSteps);
+        const float rounded = up ? std::ceil(clamped) : std::floor(clamped);
+        return static_cast<std::uint16_t>(rounded);
+    };
+    std::uint32_t id = 0;
+    for (const auto& t : tris) {
+        const Triangle q = grid.triangle(t[0], t[1], t[2], id);
+        ASSERT_EQ(q.id, id);
+        for (int axis = 0; axis < 3; ++axis) {
+            const float lo = std::min({t[0][axis], t[1][axis], t[2][axis]});
+            const float hi = std::max({t[0][axis], t[1][axis], t[2][axis]});
+            const auto a = static_cast<std::size_t>(axis);
+            ASSERT_EQ(q.lo[a], steps_of(lo, axis, false)) << "triangle " << id << ", axis " << axis;
+            ASSERT_EQ(q.hi[a], steps_of(hi, axis, true)) << "triangle " << id << ", axis " << axis;
+        }
+        ++id;
+    }
 }
 
 TEST(TriangleGrid, ANonFiniteCornerTakesTheWholeAxis) {

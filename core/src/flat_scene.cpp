@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 
+#include "sse_vec3.h"
 #include "task_sync.h"
 
 namespace glint {
@@ -25,14 +26,20 @@ Vec3 transform_normal(const Eigen::Matrix3f& m, Vec3 n) {
                       m(2, 0) * n.x + m(2, 1) * n.y + m(2, 2) * n.z});
 }
 
-// The box of n points, in parallel chunks (a min and max are exact in any order).
+// The box of n points, in parallel chunks (a min and max are exact in any order). In SSE:
+// minps and maxps are Aabb::extend's ternaries, NaN included (sse_vec3.h says why).
 Aabb box_of(const Vec3* points, std::size_t n) {
     constexpr std::size_t kChunk = 1 << 14;
     std::vector<Aabb> partial((n + kChunk - 1) / kChunk);
     parallel_for_index(partial.size(), [&](std::size_t c) {
+        __m128 lo = sse::load(partial[c].lo), hi = sse::load(partial[c].hi);
         for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-            partial[c].extend(points[i]);
+            const __m128 p = sse::load(points[i]);
+            lo = _mm_min_ps(lo, p);
+            hi = _mm_max_ps(hi, p);
         }
+        sse::store(partial[c].lo, lo);
+        sse::store(partial[c].hi, hi);
     }, 1);
     Aabb box;
     for (const Aabb& b : partial) box.extend(b);
@@ -171,16 +178,34 @@ void flatten(const Scene& scene, FlatScene& out) {
     }
     out.grid = TriangleGrid::covering(box);
 
+    // Each face's two records, with the bits of make_intersect_triangle and
+    // TriangleGrid::triangle. A face's corners lie anywhere in the mesh's vertices, so the
+    // loop asks for those of a face kFacesAhead on; and the corners stay in SSE registers
+    // from their loads to the stores (sse_vec3.h). On the full dragon's faces at one thread,
+    // the two took the loop from 8.7 to 5.7 ns a face.
+    constexpr std::size_t kFacesAhead = 24;
+    IntersectTriangle* const intersect = out.intersect.data();
+    Triangle* const triangles = out.triangles.data();
+    const TriangleGrid grid = out.grid;
     for (std::size_t k = 0; k < scene.instances.size(); ++k) {
-        const Mesh& mesh = scene.meshes[scene.instances[k].mesh];
+        const std::vector<std::array<std::uint32_t, 3>>& faces =
+            scene.meshes[scene.instances[k].mesh].faces;
         const Vec3* positions = out.world_positions(k);
         const std::uint32_t base = out.instances[k].first_id;
-        parallel_for_index(mesh.faces.size(), [&](std::size_t f) {
-            const auto& face = mesh.faces[f];
+        parallel_for_index(faces.size(), [&](std::size_t f) {
+            if (f + kFacesAhead < faces.size()) {
+                for (const std::uint32_t v : faces[f + kFacesAhead]) {
+                    __builtin_prefetch(positions + v);
+                }
+            }
+            const auto& face = faces[f];
             const auto id = static_cast<std::uint32_t>(base + f);
-            const Vec3 v0 = positions[face[0]], v1 = positions[face[1]], v2 = positions[face[2]];
-            out.intersect[id] = make_intersect_triangle(v0, v1, v2);
-            out.triangles[id] = out.grid.triangle(v0, v1, v2, id);
+            const __m128 v0 = sse::load(positions[face[0]]), v1 = sse::load(positions[face[1]]),
+                         v2 = sse::load(positions[face[2]]);
+            sse::store(intersect[id].v0, v0);
+            sse::store(intersect[id].e1, _mm_sub_ps(v1, v0));
+            sse::store(intersect[id].e2, _mm_sub_ps(v2, v0));
+            triangles[id] = grid.triangle(v0, v1, v2, id);
         }, 4096);
     }
 }

@@ -8,6 +8,7 @@
 
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 #include "glint/aabb.h"
@@ -29,9 +30,15 @@ struct TriangleGrid {
     /// The grid of a scene whose vertices lie in `box` (any box: empty, flat or huge).
     static TriangleGrid covering(const Aabb& box);
 
-    /// A triangle's record, its box rounded outwards to whole steps (inline: flattening
-    /// quantises every triangle of every frame).
-    Triangle triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id) const;
+    /// A triangle's record, its box rounded outwards to whole steps.
+    Triangle triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id) const {
+        return triangle(_mm_setr_ps(v0.x, v0.y, v0.z, 0), _mm_setr_ps(v1.x, v1.y, v1.z, 0),
+                        _mm_setr_ps(v2.x, v2.y, v2.z, 0), id);
+    }
+    /// The same from corners already in SSE registers (x, y, z in lanes 0-2, lane 3
+    /// ignored), as flattening loads them. Inline: it quantises every triangle of every
+    /// frame.
+    Triangle triangle(__m128 v0, __m128 v1, __m128 v2, std::uint32_t id) const;
 
     /// A box in steps, in the world, widened by slack (an empty box stays empty).
     Aabb world_box(const Aabb& grid_box) const {
@@ -40,12 +47,11 @@ struct TriangleGrid {
     }
 };
 
-// In SSE (lanes x, y, z; lane 3 unused), with no branches. The low side rounds down and the
-// high side up, both clamped to [0, kSteps]. An axis on which a corner is NaN (a non-finite
-// vertex) takes the whole axis: minps and maxps alone would pass over the NaN.
-inline Triangle TriangleGrid::triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t id) const {
-    const __m128 a = _mm_setr_ps(v0.x, v0.y, v0.z, 0), b = _mm_setr_ps(v1.x, v1.y, v1.z, 0),
-                 c = _mm_setr_ps(v2.x, v2.y, v2.z, 0);
+// In SSE2 (lanes x, y, z; lane 3 unused), with no branches and no round trip through
+// memory. The low side rounds down and the high side up, both clamped to [0, kSteps]. An
+// axis on which a corner is NaN (a non-finite vertex) takes the whole axis: minps and maxps
+// alone would pass over the NaN.
+inline Triangle TriangleGrid::triangle(__m128 a, __m128 b, __m128 c, std::uint32_t id) const {
     const __m128 o = _mm_setr_ps(origin.x, origin.y, origin.z, 0), inv = _mm_set1_ps(inv_step);
     const __m128 zero = _mm_setzero_ps(), steps = _mm_set1_ps(kSteps);
     const __m128 lo = _mm_mul_ps(_mm_sub_ps(_mm_min_ps(_mm_min_ps(a, b), c), o), inv);
@@ -59,13 +65,21 @@ inline Triangle TriangleGrid::triangle(Vec3 v0, Vec3 v1, Vec3 v2, std::uint32_t 
     // Up by one where the truncation lost a fraction (the mask is -1 there).
     const __m128i hi_steps = _mm_sub_epi32(
         hi_whole, _mm_castps_si128(_mm_cmplt_ps(_mm_cvtepi32_ps(hi_whole), hi_clamped)));
-    alignas(16) std::int32_t l[4], h[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(l), lo_steps);
-    _mm_store_si128(reinterpret_cast<__m128i*>(h), hi_steps);
+    // The record in one register: 16-bit lanes lo x y z, hi x y z, then the id. The steps
+    // fit in 15 bits, so the signed saturation of packs keeps them; lane 3 of the pack is
+    // dropped by shifting the hi side down one lane.
+    const __m128i packed = _mm_packs_epi32(lo_steps, hi_steps);  // lo x y z ., hi x y z .
+    const __m128i lo_lanes = _mm_setr_epi16(-1, -1, -1, 0, 0, 0, 0, 0);
+    const __m128i hi_lanes = _mm_setr_epi16(0, 0, 0, -1, -1, -1, 0, 0);
+    const __m128i record = _mm_or_si128(
+        _mm_or_si128(_mm_and_si128(packed, lo_lanes),
+                     _mm_and_si128(_mm_srli_si128(packed, 2), hi_lanes)),
+        _mm_slli_si128(_mm_cvtsi32_si128(static_cast<int>(id)), 12));
+    static_assert(sizeof(Triangle) == 16 && offsetof(Triangle, hi) == 6 &&
+                      offsetof(Triangle, id) == 12,
+                  "Triangle is lo, hi, id in 16 bytes");
     Triangle t;
-    t.lo = {std::uint16_t(l[0]), std::uint16_t(l[1]), std::uint16_t(l[2])};
-    t.hi = {std::uint16_t(h[0]), std::uint16_t(h[1]), std::uint16_t(h[2])};
-    t.id = id;
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&t), record);
     return t;
 }
 
