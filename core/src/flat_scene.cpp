@@ -181,8 +181,8 @@ void flatten(const Scene& scene, FlatScene& out) {
     // Each face's two records, with the bits of make_intersect_triangle and
     // TriangleGrid::triangle. A face's corners lie anywhere in the mesh's vertices, so the
     // loop asks for those of a face kFacesAhead on; and the corners stay in SSE registers
-    // from their loads to the stores (sse_vec3.h). On the full dragon's faces at one thread,
-    // the two took the loop from 8.7 to 5.7 ns a face.
+    // from their loads to the stores (sse_vec3.h). With both, and box_of in SSE too, the
+    // full dragon flattened in 6.3 instead of 9.6 ms at one thread.
     constexpr std::size_t kFacesAhead = 24;
     IntersectTriangle* const intersect = out.intersect.data();
     Triangle* const triangles = out.triangles.data();
