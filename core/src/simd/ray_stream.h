@@ -63,7 +63,7 @@ struct RayStream {
 
 /// Writes `r` as record i of `s`, under the id given: what the filters and leaves read (its
 /// tnear is the RayStarts'). An untraceable ray gets tfar = -inf, an interval that no filter
-/// passes whatever the floor, so it never reaches a leaf below the root; and at a leaf no t
+/// passes from a finite floor, so it never reaches a leaf below the root; and at a leaf no t
 /// is less than -inf, so it hits nothing. This is the record's statement, one ray at a time;
 /// the tracer loads its streams with the ISA's load_rays kernel (kernels.h), which writes the
 /// same bits.
