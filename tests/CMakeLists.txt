@@ -31,7 +31,7 @@ gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # Tests that need the Stanford dragons: a fixture fetches them first (idempotent).
 add_test(NAME fetch_models COMMAND ${PROJECT_SOURCE_DIR}/scripts/fetch-models)
 set_tests_properties(fetch_models PROPERTIES FIXTURES_SETUP dragons TIMEOUT 600)
-add_executable(glint_dragon_tests dragon_room_test.cpp golden_digest_test.cpp)
+add_executable(glint_dragon_tests dragon_room_test.cpp golden_digest_test.cpp parallel_culling_test.cpp)
 target_compile_definitions(glint_dragon_tests PRIVATE
     GLINT_GOLDEN_DIGESTS="${CMAKE_CURRENT_SOURCE_DIR}/golden/hit_digests.txt")
 target_link_libraries(glint_dragon_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)

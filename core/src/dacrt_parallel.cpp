@@ -15,8 +15,9 @@
 //  - A split that runs its children in parallel filters for both in one pass and gives the
 //    far child its own copy of its rays (the near child permutes the parent's stream
 //    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to
-//    threads. A record's tfar is a task-local bound for culling, refreshed from the shared
-//    key at every leaf.
+//    threads. The near child runs first; a far child that starts after it lowers its copy's
+//    bounds to the shared keys. A record's tfar is otherwise a task-local bound for culling,
+//    lowered from the shared key when a leaf finds its ray a hit.
 //  - Loading the rays into the stream and the keys, and turning the final keys into hits,
 //    are per-ray passes in SIMD too (simd/ray_io_kernel.h): on dense rays of a small scene
 //    they are a large part of the frame.
@@ -230,16 +231,24 @@ public:
         const simd::SplitResult filtered =
             kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
                            box_margin(far_box), far_rays);
+        // The far child's copy was filtered before the near child found any hit. If it starts
+        // after the near child is done (on this thread, unless another took it at once), its
+        // bounds are lowered to the keys first, so that the near child's hits cull it as in
+        // a serial node. Any key is a hit some pair gives, so the flag only decides how much
+        // is culled, never what is found.
+        std::atomic<bool> near_done{false};
         fork_join(
             [&] {
                 recurse(near_begin, near_end, split.array, near_bounds,
                         rays.first(filtered.near.count), filtered.near.positive, depth + 1,
                         scratch, true);
+                near_done.store(true, std::memory_order_relaxed);
             },
             [&] {
-                recurse(far_begin, far_end, split.array, far_bounds,
-                        far_rays.first(filtered.far.count), filtered.far.positive, depth + 1,
-                        far_scratch, true);
+                const simd::RayStream far_stream = far_rays.first(filtered.far.count);
+                if (near_done.load(std::memory_order_relaxed)) lower_tfar_to_keys(far_stream);
+                recurse(far_begin, far_end, split.array, far_bounds, far_stream,
+                        filtered.far.positive, depth + 1, far_scratch, true);
             });
         pool_.release(far_scratch);
     }
@@ -250,6 +259,16 @@ private:
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
         return rays * triangles < options_.parallel_min_work &&
                16 * rays <= options_.leaf_cost_ratio * isa_lanes_ * log2_triangles;
+    }
+
+    /// Lowers each record's tfar to the t of its ray's key: the closest hit found so far by
+    /// any task.
+    void lower_tfar_to_keys(simd::RayStream rays) const {
+        float* const tfar = rays.fields[simd::tfar];
+        for (std::size_t i = 0; i < rays.size; ++i) {
+            const float t = t_of_key(keys_[rays.ray_id(i)].load(std::memory_order_relaxed));
+            tfar[i] = std::min(tfar[i], t);
+        }
     }
 
     void leaf(std::span<const Triangle> triangles, simd::RayStream rays, TaskScratch& scratch) {

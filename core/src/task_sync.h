@@ -21,7 +21,7 @@
 #include <vector>
 #else
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
+#include <tbb/task_group.h>
 #endif
 
 namespace glint {
@@ -33,7 +33,8 @@ inline constexpr int kTsanThreads = 4;
 inline std::atomic<int> tsan_live_forks{0};
 }  // namespace detail
 
-/// Runs a and b, possibly in parallel, and returns when both are done.
+/// Runs a and b, possibly in parallel, and returns when both are done; a on the calling
+/// thread.
 template <typename A, typename B>
 void fork_join(A&& a, B&& b) {
     if (detail::tsan_live_forks.fetch_add(1) >= detail::kTsanThreads) {
@@ -79,10 +80,16 @@ void parallel_for_index(std::size_t n, Body&& body, std::size_t grain = 1024) {
 
 #else
 
-/// Runs a and b, possibly in parallel, and returns when both are done.
+/// Runs a and b, possibly in parallel, and returns when both are done. a starts at once on
+/// the calling thread; b waits for another thread to take it, else runs here after a.
+/// (tbb::parallel_invoke(a, b) runs b here first; a task group's order is its documented
+/// one: run() offers the task to thieves, wait() runs what is left.)
 template <typename A, typename B>
 void fork_join(A&& a, B&& b) {
-    tbb::parallel_invoke(a, b);
+    tbb::task_group group;
+    group.run(b);
+    a();  // if a throws, the group's destructor cancels b and waits for it
+    group.wait();
 }
 
 /// Calls body(i) for every i in [0, n), possibly in parallel; each index must touch its own
