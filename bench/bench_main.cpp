@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cstring>
 #include <memory>
 #include <thread>
@@ -82,6 +83,56 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
     state.counters["rays"] = static_cast<double>(rays.size());
     state.counters["rays_per_s"] = benchmark::Counter(
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// The thread scaling of a frame, paired: every iteration times one frame at 1 thread and one
+// at `threads`, in alternating order, each with its own arena, scene copy and workspace. A
+// slow spell of the machine then falls on both, where in separate cases it falls on
+// whichever ran then. The case's time is the frame at `threads`; `speedup` is the 1-thread
+// frames' total over the others'.
+void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind kind) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> hits(rays.size()), reference(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);
+    const auto threads = static_cast<int>(state.range(0));
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
+    struct Side {
+        explicit Side(int threads) : arena(threads) {}
+        tbb::task_arena arena;
+        FlatScene flat;
+        DacrtWorkspace workspace;
+        double seconds = 0;
+    };
+    Side one(1), many(threads);
+    const auto frame = [&](Side& side) {
+        const auto start = std::chrono::steady_clock::now();
+        side.arena.execute([&] {
+            flatten(s.scene, side.flat);
+            trace_dacrt(side.flat, rays, hits, DacrtOptions{}, side.workspace);
+        });
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    for (int i = 0; i < 5; ++i) frame(one), frame(many);  // untimed warm-up, as in BM_Dacrt
+    bool one_first = true;
+    for (auto _ : state) {
+        const double a = frame(one_first ? one : many);
+        const double b = frame(one_first ? many : one);
+        const double many_seconds = one_first ? b : a;
+        one.seconds += one_first ? a : b;
+        many.seconds += many_seconds;
+        state.SetIterationTime(many_seconds);
+        one_first = !one_first;
+    }
+    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+        state.SkipWithError("hits differ from the serial reference");
+    }
+    const auto iterations = static_cast<double>(state.iterations());
+    state.counters["threads"] = threads;
+    state.counters["ms_1_thread"] = 1e3 * one.seconds / iterations;
+    state.counters["ms_threads"] = 1e3 * many.seconds / iterations;
+    state.counters["speedup"] = one.seconds / many.seconds;
 }
 
 // The whole tracer with its leaves forced to one ISA (1 thread, warm workspace).
@@ -252,6 +303,15 @@ void register_all() {
             register_embree(scene, kind, cores);
         }
 #endif
+        for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
+            const std::string name = std::string("dacrt-speedup/") + scene + "/" + to_string(kind);
+            benchmark::RegisterBenchmark(name.c_str(), BM_DacrtSpeedup, std::string(scene), kind)
+                ->DenseRange(2, 2 * cores)
+                ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseManualTime()
+                ->MinTime(1.0);
+        }
         benchmark::RegisterBenchmark((std::string("flatten/") + scene).c_str(), BM_Flatten, std::string(scene))
             ->DenseRange(1, 2 * cores)
             ->ArgName("threads")

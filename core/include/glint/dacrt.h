@@ -59,11 +59,10 @@ struct DacrtOptions {
     /// A node must hold at least this many rays to spawn.
     std::size_t parallel_min_rays = 256;
     /// Splits spawn only this close to the root; each spawn copies the far child's rays, so
-    /// this bounds the extra memory to parallel_max_depth x rays x 32 bytes. A spawned far
-    /// child also runs before the near child's hits can cull its rays, so every level of
-    /// spawning costs ray-triangle tests: 8 (up to 256 tasks, enough for 16 cores) did 15%
-    /// fewer pair tests than 16 on the full dragon's primary rays, and its frames were 4-7%
-    /// faster at 1 and 2 threads (docs/tracer.md).
+    /// this bounds the extra memory to parallel_max_depth x rays x 32 bytes. 8 allows up to
+    /// 256 tasks, enough for 16 cores. A far child that another thread takes while its near
+    /// sibling runs is not culled by the sibling's hits; one that runs after it is
+    /// (docs/tracer.md), so deeper spawning costs little work.
     std::size_t parallel_max_depth = 8;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
