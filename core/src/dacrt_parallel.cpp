@@ -234,8 +234,9 @@ public:
         // The far child's copy was filtered before the near child found any hit. If it starts
         // after the near child is done (on this thread, unless another took it at once), its
         // bounds are lowered to the keys first, so that the near child's hits cull it as in
-        // a serial node. Any key is a hit some pair gives, so the flag only decides how much
-        // is culled, never what is found.
+        // a serial node. A key's t is the ray's tfar or a hit some pair gives, never nearer
+        // than the closest hit, so the flag only decides how much is culled, never what is
+        // found.
         std::atomic<bool> near_done{false};
         fork_join(
             [&] {
