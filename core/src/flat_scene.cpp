@@ -46,6 +46,15 @@ Aabb box_of(const Vec3* points, std::size_t n) {
     return box;
 }
 
+// The leaves' record of a triangle whose corners are in SSE registers: v0, e1 = v1 - v0,
+// e2 = v2 - v0, the one statement of it that flattening and make_intersect_triangle share.
+inline void store_intersect_triangle(IntersectTriangle& out, __m128 v0, __m128 v1,
+                                     __m128 v2) {
+    sse::store(out.v0, v0);
+    sse::store(out.e1, _mm_sub_ps(v1, v0));
+    sse::store(out.e2, _mm_sub_ps(v2, v0));
+}
+
 }  // namespace
 
 FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec3 n2, Vec2 uv0,
@@ -69,7 +78,9 @@ FullTriangle make_full_triangle(Vec3 v0, Vec3 v1, Vec3 v2, Vec3 n0, Vec3 n1, Vec
 }
 
 IntersectTriangle make_intersect_triangle(Vec3 v0, Vec3 v1, Vec3 v2) {
-    return {v0, v1 - v0, v2 - v0};
+    IntersectTriangle t;
+    store_intersect_triangle(t, sse::load(v0), sse::load(v1), sse::load(v2));
+    return t;
 }
 
 // Where one triangle's attributes are: its mesh's face and the arrays it indexes.
@@ -178,8 +189,7 @@ void flatten(const Scene& scene, FlatScene& out) {
     }
     out.grid = TriangleGrid::covering(box);
 
-    // Each face's two records, with the bits of make_intersect_triangle and
-    // TriangleGrid::triangle. A face's corners lie anywhere in the mesh's vertices, so the
+    // Each face's two records. A face's corners lie anywhere in the mesh's vertices, so the
     // loop asks for those of a face kFacesAhead on; and the corners stay in SSE registers
     // from their loads to the stores (sse_vec3.h). With both, and box_of in SSE too, the
     // full dragon flattened in 6.3 instead of 9.6 ms at one thread.
@@ -202,9 +212,7 @@ void flatten(const Scene& scene, FlatScene& out) {
             const auto id = static_cast<std::uint32_t>(base + f);
             const __m128 v0 = sse::load(positions[face[0]]), v1 = sse::load(positions[face[1]]),
                          v2 = sse::load(positions[face[2]]);
-            sse::store(intersect[id].v0, v0);
-            sse::store(intersect[id].e1, _mm_sub_ps(v1, v0));
-            sse::store(intersect[id].e2, _mm_sub_ps(v2, v0));
+            store_intersect_triangle(intersect[id], v0, v1, v2);
             triangles[id] = grid.triangle(v0, v1, v2, id);
         }, 4096);
     }
