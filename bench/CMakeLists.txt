@@ -5,6 +5,7 @@ find_package(embree 3 QUIET)
 add_executable(glint_bench
     bench_main.cpp
     bench_scenes.cpp
+    machine_ceiling.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
 # The leaf-kernel case measures the private SIMD kernels directly.

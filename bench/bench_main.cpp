@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
 #include <cstring>
 #include <memory>
 #include <thread>
@@ -22,6 +21,8 @@
 #if GLINT_HAVE_EMBREE
 #include "embree_peer.h"
 #endif
+#include "machine_ceiling.h"
+#include "paired_frames.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 #include "glint/isa.h"
@@ -85,11 +86,8 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The thread scaling of a frame, paired: every iteration times one frame at 1 thread and one
-// at `threads`, in alternating order, each with its own arena, scene copy and workspace. A
-// slow spell of the machine then falls on both, where in separate cases it falls on
-// whichever ran then. The case's time is the frame at `threads`; `speedup` is the 1-thread
-// frames' total over the others'.
+// The thread scaling of a frame, paired (paired_frames.h): the 1-thread and the N-thread
+// frames each have their own arena, scene copy and workspace.
 void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind kind) {
     const BenchScene& s = bench_scene(scene_name);
     const std::vector<Ray>& rays = s.rays(kind);
@@ -103,36 +101,20 @@ void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind ki
         tbb::task_arena arena;
         FlatScene flat;
         DacrtWorkspace workspace;
-        double seconds = 0;
     };
     Side one(1), many(threads);
     const auto frame = [&](Side& side) {
-        const auto start = std::chrono::steady_clock::now();
         side.arena.execute([&] {
             flatten(s.scene, side.flat);
             trace_dacrt(side.flat, rays, hits, DacrtOptions{}, side.workspace);
         });
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     for (int i = 0; i < 5; ++i) frame(one), frame(many);  // untimed warm-up, as in BM_Dacrt
-    bool one_first = true;
-    for (auto _ : state) {
-        const double a = frame(one_first ? one : many);
-        const double b = frame(one_first ? many : one);
-        const double many_seconds = one_first ? b : a;
-        one.seconds += one_first ? a : b;
-        many.seconds += many_seconds;
-        state.SetIterationTime(many_seconds);
-        one_first = !one_first;
-    }
+    time_frame_pairs(state, [&] { frame(one); }, [&] { frame(many); });
     if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
         state.SkipWithError("hits differ from the serial reference");
     }
-    const auto iterations = static_cast<double>(state.iterations());
     state.counters["threads"] = threads;
-    state.counters["ms_1_thread"] = 1e3 * one.seconds / iterations;
-    state.counters["ms_threads"] = 1e3 * many.seconds / iterations;
-    state.counters["speedup"] = one.seconds / many.seconds;
 }
 
 // The whole tracer with its leaves forced to one ISA (1 thread, warm workspace).
@@ -318,6 +300,7 @@ void register_all() {
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
+    register_machine_ceiling(cores);
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("serial/") + scene + "/" + to_string(kind);
