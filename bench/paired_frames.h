@@ -1,7 +1,11 @@
 #pragma once
 // Times two ways of doing the same frame in turn, for thread scaling: every iteration runs
-// one frame of each, alternating which goes first, so that a slow spell of the machine falls
-// on both (on these shared machines a spell shorter than a frame pair still falls on one).
+// both, alternating which goes first, so that a slow spell of the machine falls on both (on
+// these shared machines a spell shorter than a frame pair still falls on one). Each timed
+// frame follows an untimed one of its own side: a frame right after the other side's pays
+// for waking the workers, which slept through it, and for caches full of the other side's
+// data, and a renderer's consecutive frames do not. On the full dragon here that was 3-6%
+// of a 2-thread frame and 1-2% of a 1-thread one.
 
 #include <benchmark/benchmark.h>
 
@@ -10,8 +14,9 @@
 namespace glint::bench {
 
 /// Runs the benchmark loop over frame pairs: `one()` is the 1-thread frame and `many()` the
-/// frame at the case's thread count. The iteration's manual time is the `many` frame (the
-/// case must use UseManualTime); sets the counters ms_1_thread, ms_threads and speedup (the
+/// frame at the case's thread count, each run twice an iteration and timed the second
+/// time. The iteration's manual time is the timed `many` frame (the case must use
+/// UseManualTime); sets the counters ms_1_thread, ms_threads and speedup (the timed
 /// 1-thread frames' total over the others').
 template <typename One, typename Many>
 void time_frame_pairs(benchmark::State& state, One&& one, Many&& many) {
@@ -24,12 +29,20 @@ void time_frame_pairs(benchmark::State& state, One&& one, Many&& many) {
     bool one_first = true;
     for (auto _ : state) {
         double this_one = 0, this_many = 0;
+        const auto run_one = [&] {
+            one();
+            this_one = seconds_of(one);
+        };
+        const auto run_many = [&] {
+            many();
+            this_many = seconds_of(many);
+        };
         if (one_first) {
-            this_one = seconds_of(one);
-            this_many = seconds_of(many);
+            run_one();
+            run_many();
         } else {
-            this_many = seconds_of(many);
-            this_one = seconds_of(one);
+            run_many();
+            run_one();
         }
         one_seconds += this_one;
         many_seconds += this_many;
