@@ -4,8 +4,8 @@
 // these shared machines a spell shorter than a frame pair still falls on one). Each timed
 // frame follows an untimed one of its own side: a frame right after the other side's pays
 // for waking the workers, which slept through it, and for caches full of the other side's
-// data, and a renderer's consecutive frames do not. On the full dragon here that was 3-6%
-// of a 2-thread frame and 1-2% of a 1-thread one.
+// data, and a renderer's consecutive frames do not. On the full dragon here that was 3-11%
+// of a 2-thread frame and 1-5% of a 1-thread one (medians of 8 rounds of 5 frames a side).
 
 #include <benchmark/benchmark.h>
 
