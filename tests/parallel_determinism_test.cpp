@@ -5,11 +5,14 @@
 
 #include <tbb/task_arena.h>
 
+#include <bit>
+
 #include "glint/builtin_scenes.h"
 #include "glint/camera_rays.h"
 #include "glint/dacrt.h"
 #include "glint/oracle.h"
 #include "glint/ray_file.h"
+#include "task_sync.h"
 #include "test_support.h"
 
 namespace glint {
@@ -25,11 +28,13 @@ std::vector<Hit> trace_in_arena(int threads, const FlatScene& flat, const std::v
     return hits;
 }
 
-// Spawn at every node that has two rays: the most concurrency a small case can have.
+// Spawn at every node that has two rays, and split in chunks wherever the threads allow:
+// the most concurrency a small case can have.
 DacrtOptions eager_spawning() {
     DacrtOptions o;
     o.parallel_min_work = 1;
     o.parallel_min_rays = 2;
+    o.parallel_split_min_rays = 2;
     return o;
 }
 
@@ -76,6 +81,41 @@ TEST(ParallelDacrt, EverySplitMatchesTheOracle) {
                 EXPECT_TRUE(testing::hits_identical(expected, actual))
                     << testing::to_string(kind) << " split " << static_cast<int>(split)
                     << (isolate ? " isolating" : "");
+            }
+        }
+    }
+}
+
+// Splits of many rays near the root run in parallel chunks of 8192 rays when there are
+// threads to run them (above depth log2(threads)), and give the one-pass split's answers:
+// the oracle's, for any thread count.
+TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
+    const FlatScene flat = testing::make_soup(SoupKind::clustered, 3000, 59);
+    const auto rays = testing::mixed_rays(flat, 40000, 61);
+    std::vector<Hit> expected(rays.size());
+    trace_oracle(flat, rays, expected);
+    DacrtOptions everywhere;  // every split that spawns, if its depth allows
+    everywhere.parallel_split_min_rays = 1;
+    for (int threads : {1, 2, 3, 8, 17}) {
+        for (const DacrtOptions& options : {DacrtOptions{}, everywhere}) {
+            std::vector<Hit> hits(rays.size());
+            DacrtStats stats;
+            int usable = 0;  // the arena's threads, within the machine's (task_sync.h)
+            tbb::task_arena arena(threads);
+            arena.execute([&] {
+                stats = trace_dacrt(flat, rays, hits, options);
+                usable = task_threads();
+            });
+            EXPECT_TRUE(testing::hits_identical(expected, hits))
+                << threads << " threads, min rays " << options.parallel_split_min_rays;
+            // The root's at least, and no more than the levels above log2(usable) hold.
+            if (usable == 1) {
+                EXPECT_EQ(stats.chunked_splits, 0u);
+            } else {
+                EXPECT_GE(stats.chunked_splits, 1u) << threads << " threads";
+                EXPECT_LT(stats.chunked_splits,
+                          std::size_t{1} << std::bit_width(unsigned(usable - 1)))
+                    << threads << " threads";
             }
         }
     }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <numeric>
 #include <random>
 
 #include "glint/moller_trumbore.h"
@@ -194,6 +195,59 @@ void expect_partitioned(const simd::RayStream& stream, const simd::RayStream& al
     }
 }
 
+// The two passes of a split in chunks (of 48 rays, placed last chunk first) give the
+// one-pass split's near and far streams, `near` and `far`, bit for bit, and its counts.
+void expect_split_in_chunks_alike(const simd::Kernels& k, Isa isa, std::span<const Ray> rays,
+                                  std::size_t n, float floor, const Aabb& near_box,
+                                  const Aabb& far_box, const simd::RayStream& near,
+                                  const simd::RayStream& far, const simd::SplitResult& split,
+                                  const std::string& where) {
+    constexpr std::size_t kChunk = 48;
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    const std::size_t words = kChunk / static_cast<std::size_t>(isa_lanes(isa));
+    simd::RayStreamStorage storage, near_storage, far_storage;
+    const simd::RayStream stream = stream_of(rays, storage).first(n);
+    const simd::RayStream near_out = near_storage.view(n), far_out = far_storage.view(n);
+    std::vector<std::uint32_t> sides(chunks * words);
+    std::vector<simd::SplitResult> found(chunks);
+    for (std::size_t c = 0; c < chunks; ++c) {
+        found[c] = k.split_sides(stream, c * kChunk, std::min(n, (c + 1) * kChunk), floor,
+                                 near_box, box_margin(near_box), far_box, box_margin(far_box),
+                                 sides.data() + c * words);
+    }
+    std::vector<simd::SplitPlace> places(chunks);
+    simd::SplitResult total;
+    for (std::size_t c = 0; c < chunks; ++c) {
+        places[c] = {near_out, total.near.count, total.near.count + found[c].near.count,
+                     far_out,  total.far.count,  total.far.count + found[c].far.count};
+        for (int side = 0; side < 2; ++side) {
+            simd::FilterResult& sum = side ? total.far : total.near;
+            const simd::FilterResult& part = side ? found[c].far : found[c].near;
+            sum.count += part.count;
+            for (int axis = 0; axis < 3; ++axis) sum.positive[axis] += part.positive[axis];
+        }
+    }
+    for (std::size_t c = chunks; c-- > 0;) {
+        k.split_place(stream, c * kChunk, std::min(n, (c + 1) * kChunk), sides.data() + c * words,
+                      places[c]);
+    }
+    ASSERT_EQ(total.near.count, split.near.count) << where << ", chunks";
+    ASSERT_EQ(total.far.count, split.far.count) << where << ", chunks";
+    EXPECT_EQ(total.near.positive, split.near.positive) << where << ", chunks";
+    EXPECT_EQ(total.far.positive, split.far.positive) << where << ", chunks";
+    for (int side = 0; side < 2; ++side) {
+        const simd::RayStream& expected = side ? far : near;
+        const simd::RayStream& got = side ? far_out : near_out;
+        for (std::size_t j = 0; j < (side ? split.far.count : split.near.count); ++j) {
+            for (int f = 0; f < simd::kRayFields; ++f) {
+                ASSERT_EQ(std::bit_cast<std::uint32_t>(got.fields[f][j]),
+                          std::bit_cast<std::uint32_t>(expected.fields[f][j]))
+                    << where << ", chunks, " << (side ? "far" : "near") << " record " << j;
+            }
+        }
+    }
+}
+
 TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
     std::mt19937 rng(5);
     const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 50, 3);
@@ -202,7 +256,11 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
         if (!isa_supported(isa)) continue;
         ++isas_tested;
         const simd::Kernels k = simd::kernels(isa);
-        for (std::size_t n = 0; n <= 70; ++n) {
+        // Every size to past four blocks of the widest ISA, then a few of many chunks.
+        std::vector<std::size_t> sizes(71);
+        std::iota(sizes.begin(), sizes.end(), std::size_t{0});
+        sizes.insert(sizes.end(), {127, 128, 129, 1000, 4099});
+        for (std::size_t n : sizes) {
             auto rays = testing::mixed_rays(flat, n + 8, 100 + n);  // 8 beyond the stream
             if (n > 3) rays[3].direction = {0, 0, 0};              // untraceable: never kept
             if (n > 5) rays[5].tnear = std::nanf("");
@@ -233,6 +291,8 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             for (std::size_t j = 0; j < far.ids.size(); ++j) {
                 ASSERT_EQ(copied.ray_id(j), far.ids[j]) << where << ", split far";
             }
+            expect_split_in_chunks_alike(k, isa, rays, n, floor, box, far_box, stream_for_split,
+                                         copied, split, where);
         }
     }
     EXPECT_GE(isas_tested, 2);

@@ -18,6 +18,9 @@
 //    threads. The near child runs first; a far child that starts after it lowers its copy's
 //    bounds to the shared keys. A record's tfar is otherwise a task-local bound for culling,
 //    lowered from the shared key when a leaf finds its ray a hit.
+//  - Near the root, where the other threads would wait for it, a large parallel split runs
+//    in two passes over fixed chunks of rays, each pass in parallel (split_in_chunks), and
+//    gives the near child a copy too. Its streams are the one-pass kernel's, bit for bit.
 //  - Loading the rays into the stream and the keys, and turning the final keys into hits,
 //    are per-ray passes in SIMD too (simd/ray_io_kernel.h): on dense rays of a small scene
 //    they are a large part of the frame.
@@ -58,13 +61,15 @@ struct LeafScratch {
 
 /// What one task uses while it recurses serially: owned by the task, not by a thread (a
 /// thread waiting in a fork may run any other task meanwhile), and handed down to the near
-/// child of every split. The far child of a parallel split takes one from the pool.
+/// child of every split. The far child of a parallel split takes one from the pool (and a
+/// split in chunks one more, for its near child's rays).
 struct TaskScratch {
-    simd::RayStreamStorage rays;     // a far child's own copy of its rays
-    simd::RayStreamStorage dropped;  // the rays a filter drops, while it runs
+    simd::RayStreamStorage rays;       // a far child's own copy of its rays, or a near one's
+    std::vector<std::uint32_t> sides;  // a split in chunks: what its first pass found
+    simd::RayStreamStorage dropped;    // the rays a filter drops, while it runs
     LeafScratch leaf;
-    DacrtStats stats;                // this call's counters, summed at the end
-    std::size_t depth = 0;           // the pool's free list it belongs to
+    DacrtStats stats;                  // this call's counters, summed at the end
+    std::size_t depth = 0;             // the pool's free list it belongs to
 };
 
 /// Every task scratch of a workspace: the root's, and those the far children of parallel
@@ -121,6 +126,7 @@ public:
             total.box_tests += s->stats.box_tests;
             total.triangles_split += s->stats.triangles_split;
             total.max_depth = std::max(total.max_depth, s->stats.max_depth);
+            total.chunked_splits += s->stats.chunked_splits;
         }
         return total;
     }
@@ -168,7 +174,9 @@ public:
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
-          pool_(buffers.scratch) {}
+          pool_(buffers.scratch),
+          chunked_split_depth_(static_cast<std::size_t>(
+              std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)))) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
@@ -226,11 +234,20 @@ public:
         // Parallel: one pass filters for both children; the far child traces its own copy
         // while the near child permutes `rays`. Nothing reads this stream afterwards (every
         // node above that shares it spawned too), so the rays neither child keeps are dropped.
+        // A large split near the root, where the other threads would wait for it, runs in
+        // parallel chunks instead and copies the near child's rays out too.
         TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
         const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
+        const bool chunked =
+            depth < chunked_split_depth_ && rays.size >= options_.parallel_split_min_rays;
+        TaskScratch* const near_scratch = chunked ? &pool_.acquire(rays.size, depth) : nullptr;
+        const simd::RayStream near_rays = chunked ? near_scratch->rays.view(rays.size) : rays;
+        stats.chunked_splits += chunked ? 1 : 0;
         const simd::SplitResult filtered =
-            kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
-                           box_margin(far_box), far_rays);
+            chunked ? split_in_chunks(rays, near_box, far_box, near_rays, far_rays,
+                                      near_scratch->sides)
+                    : kernels_.split(rays, starts_.floor, near_box, box_margin(near_box),
+                                     far_box, box_margin(far_box), far_rays);
         // The far child's copy was filtered before the near child found any hit. If it starts
         // after the near child is done (on this thread, unless another took it at once), its
         // bounds are lowered to the keys first, so that the near child's hits cull it as in
@@ -241,8 +258,8 @@ public:
         fork_join(
             [&] {
                 recurse(near_begin, near_end, split.array, near_bounds,
-                        rays.first(filtered.near.count), filtered.near.positive, depth + 1,
-                        scratch, true);
+                        near_rays.first(filtered.near.count), filtered.near.positive,
+                        depth + 1, scratch, true);
                 near_done.store(true, std::memory_order_relaxed);
             },
             [&] {
@@ -252,9 +269,56 @@ public:
                         filtered.far.positive, depth + 1, far_scratch, true);
             });
         pool_.release(far_scratch);
+        if (near_scratch) pool_.release(*near_scratch);
     }
 
 private:
+    /// The split kernel's result, with the near rays copied to `near_out`, in two passes
+    /// over chunks of kSplitChunk rays, each in parallel (kernels.h): the first finds each
+    /// chunk's sides and counts, from which the second places each chunk's rays where the
+    /// one-pass kernel puts them. `sides` holds what the first pass found.
+    simd::SplitResult split_in_chunks(simd::RayStream rays, const Aabb& near_box,
+                                      const Aabb& far_box, simd::RayStream near_out,
+                                      simd::RayStream far_out,
+                                      std::vector<std::uint32_t>& sides) const {
+        static_assert(kSplitChunk % simd::kMaxLanes == 0, "a chunk starts a block");
+        const std::size_t chunks = (rays.size + kSplitChunk - 1) / kSplitChunk;
+        const std::size_t words_per_chunk = kSplitChunk / isa_lanes_;
+        if (sides.size() < chunks * words_per_chunk) sides.resize(chunks * words_per_chunk);
+        const auto begin = [](std::size_t c) { return c * kSplitChunk; };
+        const auto end = [&](std::size_t c) { return std::min(rays.size, begin(c + 1)); };
+        std::vector<simd::SplitResult> found(chunks);
+        parallel_for_index(
+            chunks,
+            [&](std::size_t c) {
+                found[c] = kernels_.split_sides(rays, begin(c), end(c), starts_.floor, near_box,
+                                                box_margin(near_box), far_box,
+                                                box_margin(far_box),
+                                                sides.data() + c * words_per_chunk);
+            },
+            1);
+        std::vector<simd::SplitPlace> places(chunks);
+        simd::SplitResult total;
+        const auto add = [](simd::FilterResult& sum, const simd::FilterResult& part) {
+            sum.count += part.count;
+            for (int axis = 0; axis < 3; ++axis) sum.positive[axis] += part.positive[axis];
+        };
+        for (std::size_t c = 0; c < chunks; ++c) {
+            places[c] = {near_out, total.near.count, total.near.count + found[c].near.count,
+                         far_out,  total.far.count,  total.far.count + found[c].far.count};
+            add(total.near, found[c].near);
+            add(total.far, found[c].far);
+        }
+        parallel_for_index(
+            chunks,
+            [&](std::size_t c) {
+                kernels_.split_place(rays, begin(c), end(c), sides.data() + c * words_per_chunk,
+                                     places[c]);
+            },
+            1);
+        return total;
+    }
+
     // The cost rule of DacrtOptions::leaf_cost_ratio, scaled to the leaf's width.
     bool cheaper_as_leaf(std::size_t rays, std::size_t triangles) const {
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
@@ -305,6 +369,9 @@ private:
     std::span<std::atomic<std::uint64_t>> keys_;
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
+    const std::size_t chunked_split_depth_;  // splits above this depth may run in chunks
+
+    static constexpr std::size_t kSplitChunk = 8192;  // rays: fixed, like every work split
 };
 
 }  // namespace

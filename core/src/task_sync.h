@@ -20,8 +20,12 @@
 #include <thread>
 #include <vector>
 #else
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
+
+#include <algorithm>
 #endif
 
 namespace glint {
@@ -78,6 +82,9 @@ void parallel_for_index(std::size_t n, Body&& body, std::size_t grain = 1024) {
     }
 }
 
+/// How many threads may run the tasks of a fork at once.
+inline int task_threads() { return detail::kTsanThreads; }
+
 #else
 
 /// Runs a and b, possibly in parallel, and returns when both are done. a starts at once on
@@ -100,6 +107,15 @@ void parallel_for_index(std::size_t n, Body&& body, std::size_t grain = 1024) {
                       [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
                       });
+}
+
+/// How many threads may run the tasks of a fork at once: the calling arena's, within a
+/// tbb::global_control's limit.
+inline int task_threads() {
+    const auto limit =
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return static_cast<int>(std::min<std::size_t>(
+        static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()), limit));
 }
 
 #endif

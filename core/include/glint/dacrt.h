@@ -64,6 +64,14 @@ struct DacrtOptions {
     /// sibling runs is not culled by the sibling's hits; one that runs after it is
     /// (docs/tracer.md), so deeper spawning costs little work.
     std::size_t parallel_max_depth = 8;
+    /// A split that spawns, of at least this many rays, at a depth below log2(threads)
+    /// (rounded up: the root's alone at 2 threads), where the other threads would wait for
+    /// it, filters its rays in parallel chunks of 8192: one pass finds each ray's sides, a
+    /// second copies both children's rays out. That costs more CPU time than the one-pass
+    /// filter but puts the idle threads to work; its streams are the one-pass filter's, to
+    /// the bit, so neither this nor the thread count changes any answer. Those splits copy
+    /// the near child's rays too: at most log2(threads) x rays x 32 bytes more memory.
+    std::size_t parallel_split_min_rays = std::size_t{1} << 15;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
     /// walls) from the small ones around their centres, so every node along their path keeps
@@ -93,6 +101,7 @@ struct DacrtStats {
     std::size_t box_tests = 0;   // ray-box tests in filters
     std::size_t triangles_split = 0;  // triangles summed over the nodes that split
     std::size_t max_depth = 0;
+    std::size_t chunked_splits = 0;  // splits whose rays were filtered in parallel chunks
 };
 
 /// The thesis's serial tracer, as written: traces every ray; hits.size() must equal

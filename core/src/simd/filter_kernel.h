@@ -77,19 +77,20 @@ struct RayBlock {
         for (int k = 0; k < kRayFields; ++k) compress(lanes, f[k]).store(out.fields[k] + at);
     }
 
-    /// The same into `rays` itself, never past its `end`: the rays there are not ours.
-    void store_packed_until(unsigned lanes, const RayStream& rays, std::size_t at,
+    /// The same, but writing no record at or past `end`: those are not ours (the rays of
+    /// an enclosing node, or another chunk's).
+    void store_packed_until(unsigned lanes, const RayStream& out, std::size_t at,
                             std::size_t end) const {
         constexpr std::size_t W = V::kWidth;
         if (at + W <= end) {
-            store_packed(lanes, rays, at);
+            store_packed(lanes, out, at);
             return;
         }
         const auto n = static_cast<std::size_t>(std::popcount(lanes));
         for (int k = 0; k < kRayFields; ++k) {
             float packed[W];
             compress(lanes, f[k]).store(packed);
-            std::memcpy(rays.fields[k] + at, packed, n * sizeof(float));
+            std::memcpy(out.fields[k] + at, packed, n * sizeof(float));
         }
     }
 };
@@ -150,6 +151,47 @@ SplitResult split_rays_with(RayStream rays, float tnear, const Aabb& near_box,
         block.count(far, result.far);
     }
     return result;
+}
+
+/// The SplitSidesKernel of kernels.h: the SplitKernel's filters, block for block.
+template <typename V>
+SplitResult split_sides_with(RayStream rays, std::size_t begin, std::size_t end, float tnear,
+                             const Aabb& near_box, float near_margin, const Aabb& far_box,
+                             float far_margin, std::uint32_t* sides) {
+    static_assert(V::kWidth <= 16, "a side's bits are 16 of a word");
+    const BoxLanes<V> near_lanes(near_box, near_margin, tnear),
+        far_lanes(far_box, far_margin, tnear);
+    SplitResult result;
+    for (std::size_t at = begin; at < end; at += V::kWidth) {
+        RayBlock<V> block;
+        block.load(rays, at);
+        V inv[3];
+        block.inverse_directions(inv);
+        const unsigned valid = valid_lanes<V>(at, end);
+        const unsigned near = block.overlaps(near_lanes, inv) & valid;
+        const unsigned far = block.overlaps(far_lanes, inv) & valid;
+        block.count(near, result.near);
+        block.count(far, result.far);
+        *sides++ = near | far << 16;
+    }
+    return result;
+}
+
+/// The SplitPlaceKernel of kernels.h.
+template <typename V>
+void split_place_with(RayStream rays, std::size_t begin, std::size_t end,
+                      const std::uint32_t* sides, const SplitPlace& place) {
+    std::size_t near_at = place.near_at, far_at = place.far_at;
+    for (std::size_t at = begin; at < end; at += V::kWidth) {
+        RayBlock<V> block;
+        block.load(rays, at);
+        const std::uint32_t side = *sides++;
+        const unsigned near = side & 0xFFFFu, far = side >> 16;
+        block.store_packed_until(near, place.near_out, near_at, place.near_end);
+        block.store_packed_until(far, place.far_out, far_at, place.far_end);
+        near_at += static_cast<std::size_t>(std::popcount(near));
+        far_at += static_cast<std::size_t>(std::popcount(far));
+    }
 }
 
 }  // namespace glint::simd

@@ -46,6 +46,28 @@ using SplitKernel = SplitResult (*)(RayStream rays, float tnear, const Aabb& nea
                                     float near_margin, const Aabb& far_box, float far_margin,
                                     RayStream far_out);
 
+/// A split of many rays in parallel chunks, in two passes whose result is the SplitKernel's,
+/// bit for bit, with the near rays copied out too. The first pass finds the sides of
+/// rays[begin, end) (begin a multiple of kMaxLanes) by the SplitKernel's filters: one word
+/// per block of W rays (the ISA's lanes) from sides[0], the near rays' bits in its low 16
+/// bits and the far rays' in its high 16, and their counts.
+using SplitSidesKernel = SplitResult (*)(RayStream rays, std::size_t begin, std::size_t end,
+                                         float tnear, const Aabb& near_box, float near_margin,
+                                         const Aabb& far_box, float far_margin,
+                                         std::uint32_t* sides);
+/// The second pass copies the near rays of rays[begin, end), in order, to `near_out` from
+/// record near_at, and the far ones to `far_out` from far_at, by the sides the first pass
+/// found (from sides[0]); it writes no record at or past near_end or far_end, so that
+/// chunks placed in parallel write disjoint records.
+struct SplitPlace {
+    RayStream near_out;
+    std::size_t near_at, near_end;
+    RayStream far_out;
+    std::size_t far_at, far_end;
+};
+using SplitPlaceKernel = void (*)(RayStream rays, std::size_t begin, std::size_t end,
+                                  const std::uint32_t* sides, const SplitPlace& place);
+
 /// The closest hit so far of each ray of a leaf, in stream order: t, and the triangle id as
 /// the bits of a float (kMissPrim for none). Arrays of at least rays.size + kMaxLanes.
 struct LeafBest {
@@ -96,6 +118,8 @@ using FinishHitsKernel = void (*)(std::span<const Ray> rays, std::size_t begin,
 struct Kernels {
     PartitionKernel partition;
     SplitKernel split;
+    SplitSidesKernel split_sides;
+    SplitPlaceKernel split_place;
     LeafKernel leaf;
     LoadRaysKernel load_rays;
     FinishHitsKernel finish_hits;

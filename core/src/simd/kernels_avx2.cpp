@@ -16,8 +16,13 @@
 namespace glint::simd {
 
 Kernels kernels_avx2() {
-    return {partition_rays_with<VFloat8>, split_rays_with<VFloat8>, intersect_leaf_with<VFloat8>,
-            load_rays_with<VFloat8>, finish_hits_with<VFloat8>};
+    return {.partition = partition_rays_with<VFloat8>,
+            .split = split_rays_with<VFloat8>,
+            .split_sides = split_sides_with<VFloat8>,
+            .split_place = split_place_with<VFloat8>,
+            .leaf = intersect_leaf_with<VFloat8>,
+            .load_rays = load_rays_with<VFloat8>,
+            .finish_hits = finish_hits_with<VFloat8>};
 }
 
 }  // namespace glint::simd

@@ -21,9 +21,14 @@
 namespace glint::simd {
 
 Kernels kernels_avx512() {
-    return {partition_rays_with<VFloat16>, split_rays_with<VFloat16>, intersect_leaf_with<VFloat16>,
-            load_rays_with<VFloat16>, finish_hits_with<VFloat16>,
-            triangle_kernels_avx512()};
+    return {.partition = partition_rays_with<VFloat16>,
+            .split = split_rays_with<VFloat16>,
+            .split_sides = split_sides_with<VFloat16>,
+            .split_place = split_place_with<VFloat16>,
+            .leaf = intersect_leaf_with<VFloat16>,
+            .load_rays = load_rays_with<VFloat16>,
+            .finish_hits = finish_hits_with<VFloat16>,
+            .triangles = triangle_kernels_avx512()};
 }
 
 }  // namespace glint::simd

@@ -7,9 +7,13 @@
 namespace glint::simd {
 
 Kernels kernels_scalar() {
-    return {partition_rays_with<VFloat1>, split_rays_with<VFloat1>,
-            intersect_leaf_with<VFloat1>,
-            load_rays_with<VFloat1>, finish_hits_with<VFloat1>};
+    return {.partition = partition_rays_with<VFloat1>,
+            .split = split_rays_with<VFloat1>,
+            .split_sides = split_sides_with<VFloat1>,
+            .split_place = split_place_with<VFloat1>,
+            .leaf = intersect_leaf_with<VFloat1>,
+            .load_rays = load_rays_with<VFloat1>,
+            .finish_hits = finish_hits_with<VFloat1>};
 }
 
 }  // namespace glint::simd

@@ -16,8 +16,13 @@
 namespace glint::simd {
 
 Kernels kernels_sse4() {
-    return {partition_rays_with<VFloat4>, split_rays_with<VFloat4>, intersect_leaf_with<VFloat4>,
-            load_rays_with<VFloat4>, finish_hits_with<VFloat4>};
+    return {.partition = partition_rays_with<VFloat4>,
+            .split = split_rays_with<VFloat4>,
+            .split_sides = split_sides_with<VFloat4>,
+            .split_place = split_place_with<VFloat4>,
+            .leaf = intersect_leaf_with<VFloat4>,
+            .load_rays = load_rays_with<VFloat4>,
+            .finish_hits = finish_hits_with<VFloat4>};
 }
 
 }  // namespace glint::simd
