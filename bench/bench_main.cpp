@@ -23,6 +23,7 @@
 #endif
 #include "machine_ceiling.h"
 #include "paired_frames.h"
+#include "per_cpu_frames.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 #include "glint/isa.h"
@@ -115,6 +116,30 @@ void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind ki
         state.SkipWithError("hits differ from the serial reference");
     }
     state.counters["threads"] = threads;
+}
+
+// Glint's 1-thread frame on each CPU alone (per_cpu_frames.h), read beside dacrt-speedup/:
+// which CPU a 1-thread frame runs on can move the speedup as much as the tracer does.
+void BM_DacrtCpus(benchmark::State& state, std::string scene_name, RayKind kind) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> hits(rays.size()), reference(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    tbb::task_arena one(1);  // runs on the calling thread
+    FlatScene flat;
+    DacrtWorkspace workspace;
+    const auto frame = [&] {
+        one.execute([&] {
+            flatten(s.scene, flat);
+            trace_dacrt(flat, rays, hits, DacrtOptions{}, workspace);
+        });
+    };
+    for (int i = 0; i < 5; ++i) frame();  // untimed warm-up, as in BM_Dacrt
+    time_frames_per_cpu(state, frame);
+    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+        state.SkipWithError("hits differ from the serial reference");
+    }
 }
 
 // The whole tracer with its leaves forced to one ISA (1 thread, warm workspace).
@@ -290,6 +315,12 @@ void register_all() {
             benchmark::RegisterBenchmark(name.c_str(), BM_DacrtSpeedup, std::string(scene), kind)
                 ->DenseRange(2, 2 * cores)
                 ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseManualTime()
+                ->MinTime(1.0);
+            benchmark::RegisterBenchmark(
+                (std::string("dacrt-cpus/") + scene + "/" + to_string(kind)).c_str(),
+                BM_DacrtCpus, std::string(scene), kind)
                 ->Unit(benchmark::kMillisecond)
                 ->UseManualTime()
                 ->MinTime(1.0);

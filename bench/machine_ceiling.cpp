@@ -3,7 +3,8 @@
 // their data is in L1), and `stream`, copying buffers far larger than the caches (what the
 // splits of the large nodes are). On these shared virtual machines their speedups move from
 // run to run; a tracer's speedup read beside them says how much of a shortfall is the
-// machine's.
+// machine's. And machine-cpus/compute: the compute frame on each CPU alone, whose speeds
+// can differ.
 
 #include "machine_ceiling.h"
 
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "paired_frames.h"
+#include "per_cpu_frames.h"
 
 namespace glint::bench {
 namespace {
@@ -37,18 +39,21 @@ float compute_chunk(float seed) {
     return a + b;
 }
 
+// A compute frame: the chunks as tasks of `arena`.
+void compute_frame(tbb::task_arena& arena, std::vector<float>& results) {
+    arena.execute([&] {
+        tbb::parallel_for(0, kChunks, [&](int c) { results[c] = compute_chunk(float(c)); });
+    });
+    benchmark::DoNotOptimize(results.data());
+}
+
 void BM_MachineCompute(benchmark::State& state) {
     const auto threads = static_cast<int>(state.range(0));
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     static_cast<std::size_t>(threads));
     tbb::task_arena one(1), many(threads);
     std::vector<float> results(kChunks);
-    const auto frame = [&](tbb::task_arena& arena) {
-        arena.execute([&] {
-            tbb::parallel_for(0, kChunks, [&](int c) { results[c] = compute_chunk(float(c)); });
-        });
-        benchmark::DoNotOptimize(results.data());
-    };
+    const auto frame = [&](tbb::task_arena& arena) { compute_frame(arena, results); };
     frame(one), frame(many);  // untimed warm-up: TBB's start-up
     time_frame_pairs(state, [&] { frame(one); }, [&] { frame(many); });
     state.counters["threads"] = threads;
@@ -78,6 +83,14 @@ void BM_MachineStream(benchmark::State& state) {
     state.counters["threads"] = threads;
 }
 
+// The compute frame at one thread on each CPU alone (per_cpu_frames.h).
+void BM_MachineCpus(benchmark::State& state) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    tbb::task_arena one(1);  // runs on the calling thread
+    std::vector<float> results(kChunks);
+    time_frames_per_cpu(state, [&] { compute_frame(one, results); });
+}
+
 }  // namespace
 
 void register_machine_ceiling(int cores) {
@@ -92,6 +105,10 @@ void register_machine_ceiling(int cores) {
             ->UseManualTime()
             ->MinTime(1.0);
     }
+    benchmark::RegisterBenchmark("machine-cpus/compute", BM_MachineCpus)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->MinTime(1.0);
 }
 
 }  // namespace glint::bench
