@@ -128,27 +128,44 @@ FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
     return kept;
 }
 
+/// Both boxes of a split, broadcast, and the filter of a block against both.
+template <typename V>
+struct SplitBoxes {
+    BoxLanes<V> near, far;
+
+    SplitBoxes(const Aabb& near_box, float near_margin, const Aabb& far_box, float far_margin,
+               float tnear)
+        : near(near_box, near_margin, tnear), far(far_box, far_margin, tnear) {}
+
+    struct Sides {
+        unsigned near, far;
+    };
+    /// The lanes of `valid` that may hit inside each box, counted into `result`.
+    Sides filter(const RayBlock<V>& block, unsigned valid, SplitResult& result) const {
+        V inv[3];
+        block.inverse_directions(inv);  // once for both boxes
+        const Sides sides{block.overlaps(near, inv) & valid, block.overlaps(far, inv) & valid};
+        block.count(sides.near, result.near);
+        block.count(sides.far, result.far);
+        return sides;
+    }
+};
+
 /// The SplitKernel of kernels.h: one pass for both children.
 template <typename V>
 SplitResult split_rays_with(RayStream rays, float tnear, const Aabb& near_box,
                             float near_margin, const Aabb& far_box, float far_margin,
                             RayStream far_out) {
-    const BoxLanes<V> near_lanes(near_box, near_margin, tnear),
-        far_lanes(far_box, far_margin, tnear);
+    const SplitBoxes<V> boxes(near_box, near_margin, far_box, far_margin, tnear);
     const std::size_t n = rays.size;
     SplitResult result;
     for (std::size_t at = 0; at < n; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
-        V inv[3];
-        block.inverse_directions(inv);  // once for both boxes
-        const unsigned valid = valid_lanes<V>(at, n);
-        const unsigned near = block.overlaps(near_lanes, inv) & valid;
-        const unsigned far = block.overlaps(far_lanes, inv) & valid;
-        block.store_packed(far, far_out, result.far.count);
-        block.store_packed_until(near, rays, result.near.count, n);
-        block.count(near, result.near);
-        block.count(far, result.far);
+        const std::size_t near_at = result.near.count, far_at = result.far.count;
+        const auto sides = boxes.filter(block, valid_lanes<V>(at, n), result);
+        block.store_packed(sides.far, far_out, far_at);
+        block.store_packed_until(sides.near, rays, near_at, n);
     }
     return result;
 }
@@ -159,20 +176,13 @@ SplitResult split_sides_with(RayStream rays, std::size_t begin, std::size_t end,
                              const Aabb& near_box, float near_margin, const Aabb& far_box,
                              float far_margin, std::uint32_t* sides) {
     static_assert(V::kWidth <= 16, "a side's bits are 16 of a word");
-    const BoxLanes<V> near_lanes(near_box, near_margin, tnear),
-        far_lanes(far_box, far_margin, tnear);
+    const SplitBoxes<V> boxes(near_box, near_margin, far_box, far_margin, tnear);
     SplitResult result;
     for (std::size_t at = begin; at < end; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
-        V inv[3];
-        block.inverse_directions(inv);
-        const unsigned valid = valid_lanes<V>(at, end);
-        const unsigned near = block.overlaps(near_lanes, inv) & valid;
-        const unsigned far = block.overlaps(far_lanes, inv) & valid;
-        block.count(near, result.near);
-        block.count(far, result.far);
-        *sides++ = near | far << 16;
+        const auto found = boxes.filter(block, valid_lanes<V>(at, end), result);
+        *sides++ = found.near | found.far << 16;
     }
     return result;
 }
