@@ -216,17 +216,7 @@ void expect_split_in_chunks_alike(const simd::Kernels& k, Isa isa, std::span<con
                                  sides.data() + c * words);
     }
     std::vector<simd::SplitPlace> places(chunks);
-    simd::SplitResult total;
-    for (std::size_t c = 0; c < chunks; ++c) {
-        places[c] = {near_out, total.near.count, total.near.count + found[c].near.count,
-                     far_out,  total.far.count,  total.far.count + found[c].far.count};
-        for (int side = 0; side < 2; ++side) {
-            simd::FilterResult& sum = side ? total.far : total.near;
-            const simd::FilterResult& part = side ? found[c].far : found[c].near;
-            sum.count += part.count;
-            for (int axis = 0; axis < 3; ++axis) sum.positive[axis] += part.positive[axis];
-        }
-    }
+    const simd::SplitResult total = simd::place_chunks(found, near_out, far_out, places);
     for (std::size_t c = chunks; c-- > 0;) {
         k.split_place(stream, c * kChunk, std::min(n, (c + 1) * kChunk), sides.data() + c * words,
                       places[c]);

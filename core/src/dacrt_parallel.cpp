@@ -298,17 +298,7 @@ private:
             },
             1);
         std::vector<simd::SplitPlace> places(chunks);
-        simd::SplitResult total;
-        const auto add = [](simd::FilterResult& sum, const simd::FilterResult& part) {
-            sum.count += part.count;
-            for (int axis = 0; axis < 3; ++axis) sum.positive[axis] += part.positive[axis];
-        };
-        for (std::size_t c = 0; c < chunks; ++c) {
-            places[c] = {near_out, total.near.count, total.near.count + found[c].near.count,
-                         far_out,  total.far.count,  total.far.count + found[c].far.count};
-            add(total.near, found[c].near);
-            add(total.far, found[c].far);
-        }
+        const simd::SplitResult total = simd::place_chunks(found, near_out, far_out, places);
         parallel_for_index(
             chunks,
             [&](std::size_t c) {

@@ -25,6 +25,13 @@ namespace glint::simd {
 struct FilterResult {
     std::size_t count = 0;
     std::array<std::size_t, 3> positive = {};
+
+    /// Adds another run's rays (a chunk of the same filter).
+    FilterResult& operator+=(const FilterResult& part) {
+        count += part.count;
+        for (std::size_t axis = 0; axis < 3; ++axis) positive[axis] += part.positive[axis];
+        return *this;
+    }
 };
 
 /// Keeps the rays that may hit inside `box` (ray_overlaps_box of ray_box.h from `tnear`,
@@ -67,6 +74,20 @@ struct SplitPlace {
 };
 using SplitPlaceKernel = void (*)(RayStream rays, std::size_t begin, std::size_t end,
                                   const std::uint32_t* sides, const SplitPlace& place);
+
+/// Where each chunk of a split in chunks places its rays, after the chunks before it, from
+/// what the first pass `found` in each (places: as many); returns the whole split's counts.
+inline SplitResult place_chunks(std::span<const SplitResult> found, RayStream near_out,
+                                RayStream far_out, std::span<SplitPlace> places) {
+    SplitResult total;
+    for (std::size_t c = 0; c < found.size(); ++c) {
+        places[c] = {near_out, total.near.count, total.near.count + found[c].near.count,
+                     far_out,  total.far.count,  total.far.count + found[c].far.count};
+        total.near += found[c].near;
+        total.far += found[c].far;
+    }
+    return total;
+}
 
 /// The closest hit so far of each ray of a leaf, in stream order: t, and the triangle id as
 /// the bits of a float (kMissPrim for none). Arrays of at least rays.size + kMaxLanes.
