@@ -21,6 +21,7 @@
 #if GLINT_HAVE_EMBREE
 #include "embree_peer.h"
 #endif
+#include "leaf_case.h"
 #include "machine_ceiling.h"
 #include "paired_frames.h"
 #include "per_cpu_frames.h"
@@ -235,37 +236,22 @@ void register_embree(const char* scene, RayKind kind, int cores) {
 }
 #endif
 
-// The leaf kernel alone, per ISA: 4,096 rays (in the lanes) against 64 dragon triangles, all
-// pairs, with the rays aimed at the triangles so that the hit path runs too.
+// The leaf kernel alone, per ISA (leaf_case.h): all pairs of one leaf.
 void BM_LeafKernel(benchmark::State& state, Isa isa) {
     if (!isa_supported(isa)) {
         state.SkipWithError("this CPU does not support the ISA");
         return;
     }
-    const BenchScene& s = bench_scene("dragon-room:4");
-    constexpr std::size_t kTriangles = 64, kRays = 4096;
-    const std::span<const Triangle> tris(s.flat.triangles.data() + 5000, kTriangles);
-    simd::RayStreamStorage storage;
-    const simd::RayStream stream = storage.view(kRays);
-    for (std::size_t i = 0; i < kRays; ++i) {
-        const FullTriangle t = s.flat.full(tris[i % kTriangles].id);
-        Ray r;
-        r.origin = {0.5f, 1.5f, 3.0f};
-        const Vec3 centroid = (t.v0 + t.v1 + t.v2) * (1.0f / 3.0f);
-        r.direction = (centroid - r.origin) + t.e1 * (0.001f * float(i % 7));
-        simd::store_ray(stream, i, r, static_cast<std::uint32_t>(i));
-    }
-    std::vector<float> best_t(kRays + simd::kMaxLanes), best_prim(best_t.size());
+    const LeafCase leaf;
+    std::vector<float> best_t, best_prim;
     const simd::LeafKernel kernel = simd::kernels(isa).leaf;
     for (auto _ : state) {
-        std::fill(best_t.begin(), best_t.end(), kInfinity);
-        std::fill(best_prim.begin(), best_prim.end(), std::bit_cast<float>(kMissPrim));
-        kernel(stream, simd::RayStarts{}, tris, s.flat.intersect.data(),
-               {best_t.data(), best_prim.data()});
+        leaf.run(kernel, best_t, best_prim);
         benchmark::DoNotOptimize(best_prim.data());
     }
-    state.counters["pairs_per_s"] = benchmark::Counter(
-        static_cast<double>(kTriangles * kRays), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["pairs_per_s"] =
+        benchmark::Counter(static_cast<double>(LeafCase::kTriangles * LeafCase::kRays),
+                           benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void register_all() {
