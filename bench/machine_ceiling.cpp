@@ -1,12 +1,14 @@
 // Perfectly parallel frames that write nothing shared, timed in pairs as dacrt-speedup/ times
-// the tracer's (machine-speedup/): `compute`, dependent float arithmetic in registers (what
-// a leaf is when it has few rays and its data is in L1), `leaf`, the tracer's own leaf kernel on a leaf full of rays (its
-// widest ISA: independent vector arithmetic, bound by the core's vector units rather than
-// by latency), and `stream`, copying buffers far larger than the caches (what the splits of
-// the large nodes are). On these shared virtual machines their speedups move from run to
-// run; a tracer's speedup read beside them says how much of a shortfall is the machine's.
-// And machine-cpus/: each frame on each CPU alone, whose speeds can differ, and not by the
-// same for each frame.
+// the tracer's (machine-speedup/):
+//  - `compute`: dependent float arithmetic in registers, bound by latency (what a leaf is
+//    when it has few rays and its data is in L1);
+//  - `leaf`: the tracer's own leaf kernel on a leaf full of rays, at its widest ISA:
+//    independent vector arithmetic, bound by the core's vector units;
+//  - `stream`: copying buffers far larger than the caches (what the splits of the large
+//    nodes are).
+// On these shared virtual machines their speedups move from run to run; a tracer's speedup
+// read beside them says how much of a shortfall is the machine's. machine-cpus/ runs each
+// frame on each CPU alone: their speeds can differ, and by more for one frame than another.
 
 #include "machine_ceiling.h"
 
@@ -46,6 +48,7 @@ float compute_chunk(float seed) {
 
 // Each frame below runs its chunks as tasks of the arena it is given.
 
+// Every chunk is one compute_chunk.
 class ComputeFrame {
 public:
     void operator()(tbb::task_arena& arena) {
