@@ -175,6 +175,7 @@ public:
           keys_(keys),
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
           pool_(buffers.scratch),
+          one_thread_(task_threads() == 1),
           chunked_split_depth_(static_cast<std::size_t>(
               std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)))) {}
 
@@ -343,9 +344,15 @@ private:
             std::atomic<std::uint64_t>& key = keys_[rays.ray_id(i)];
             const std::uint64_t mine = hit_key(best.t[i], prim);
             // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
+            // With one thread nothing writes meanwhile, and a plain store gives the same key
+            // without the locked instruction (5% of dragon-room:4's primary frame).
             std::uint64_t current = key.load(std::memory_order_relaxed);
-            while (mine < current &&
-                   !key.compare_exchange_weak(current, mine, std::memory_order_relaxed)) {
+            if (one_thread_) {
+                if (mine < current) key.store(mine, std::memory_order_relaxed);
+            } else {
+                while (mine < current &&
+                       !key.compare_exchange_weak(current, mine, std::memory_order_relaxed)) {
+                }
             }
             tfar[i] = from_ordered_bits(std::uint32_t(std::min(current, mine) >> 32));
         }
@@ -359,6 +366,7 @@ private:
     std::span<std::atomic<std::uint64_t>> keys_;
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
+    const bool one_thread_;  // no other task can run while one does
     const std::size_t chunked_split_depth_;  // splits above this depth may run in chunks
 
     static constexpr std::size_t kSplitChunk = 8192;  // rays: fixed, like every work split
