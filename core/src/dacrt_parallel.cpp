@@ -345,7 +345,7 @@ private:
             const std::uint64_t mine = hit_key(best.t[i], prim);
             // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
             // With one thread nothing writes meanwhile, and a plain store gives the same key
-            // without the locked instruction (11% of dragon-room:4's primary frame).
+            // without the locked instruction (7-13% of dragon-room:4's primary frame).
             std::uint64_t current = key.load(std::memory_order_relaxed);
             if (one_thread_) {
                 if (mine < current) key.store(mine, std::memory_order_relaxed);
