@@ -7,6 +7,7 @@ add_executable(glint_bench
     bench_scenes.cpp
     leaf_case.cpp
     machine_ceiling.cpp
+    machine_context.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
 # The leaf-kernel cases measure the private SIMD kernels directly.

@@ -23,6 +23,7 @@
 #endif
 #include "leaf_case.h"
 #include "machine_ceiling.h"
+#include "machine_context.h"
 #include "paired_frames.h"
 #include "per_cpu_frames.h"
 #include "glint/dacrt.h"
@@ -336,6 +337,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     glint::bench::register_all();
+    glint::bench::add_machine_context();
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;
