@@ -1,8 +1,9 @@
 #pragma once
 // What a glint_bench run's JSON says about its machine, beside Google Benchmark's own
-// context (CPU count, clock, caches): the CPU's model name and the SIMD instruction sets
-// Glint finds on it. Results from different hosts are not comparable (docs/performance.md
-// has two), so a JSON file must say which host it came from.
+// context (CPU count, clock, caches): the CPU's model name with its family and model
+// numbers, and the SIMD instruction sets Glint finds on it. Results from different hosts
+// are not comparable (docs/performance.md has two), so a JSON file must say which host it
+// came from.
 
 namespace glint::bench {
 
