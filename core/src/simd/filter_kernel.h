@@ -72,8 +72,12 @@ struct RayBlock {
     }
 
     /// Stores the lanes in `lanes`, packed, at record `at` of `out`, writing whole vectors
-    /// (out must have slack past the records written, as every RayStreamStorage has).
+    /// (out must have slack past the records written, as every RayStreamStorage has). No
+    /// lanes, no stores: coherent streams give many blocks whose rays a filter keeps all or
+    /// drops all, and a first-generation EPYC stores a ymm register as two halves, one a
+    /// cycle (docs/performance.md).
     void store_packed(unsigned lanes, const RayStream& out, std::size_t at) const {
+        if (lanes == 0) return;
         for (int k = 0; k < kRayFields; ++k) compress(lanes, f[k]).store(out.fields[k] + at);
     }
 
@@ -101,6 +105,18 @@ unsigned valid_lanes(std::size_t at, std::size_t n) {
     return n - at >= W ? (1u << W) - 1 : (1u << (n - at)) - 1;
 }
 
+/// Calls block(at, valid) for each block of a stream of n rays, with valid = its lanes that
+/// are rays, and kLast = whether it is the last block and masked. Only that block may write
+/// past the stream's end, so only it needs store_packed_until; with that check in the loop,
+/// GCC kept every block's vectors on the stack for it, doubling the stores of the filters.
+template <typename V, typename Block>
+[[gnu::always_inline]] inline void for_each_block(std::size_t n, Block&& block) {
+    constexpr std::size_t W = V::kWidth;
+    std::size_t at = 0;
+    for (; at + W <= n; at += W) block.template operator()<false>(at, (1u << W) - 1);
+    if (at < n) block.template operator()<true>(at, (1u << (n - at)) - 1);
+}
+
 /// The PartitionKernel of kernels.h.
 template <typename V>
 FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
@@ -109,19 +125,22 @@ FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
     const std::size_t n = rays.size;
     FilterResult kept;
     std::size_t dropped = 0;
-    for (std::size_t at = 0; at < n; at += V::kWidth) {
+    for_each_block<V>(n, [&]<bool kLast>(std::size_t at, unsigned valid) {
         RayBlock<V> block;
         block.load(rays, at);
         V inv[3];
         block.inverse_directions(inv);
-        const unsigned valid = valid_lanes<V>(at, n);
         const unsigned keep = block.overlaps(lanes, inv) & valid;
         const unsigned drop = valid & ~keep;
-        block.store_packed_until(keep, rays, kept.count, n);
+        if constexpr (kLast) {
+            block.store_packed_until(keep, rays, kept.count, n);
+        } else {
+            block.store_packed(keep, rays, kept.count);
+        }
         block.store_packed(drop, scratch, dropped);
         block.count(keep, kept);
         dropped += static_cast<std::size_t>(std::popcount(drop));
-    }
+    });
     for (int k = 0; k < kRayFields; ++k) {
         std::memcpy(rays.fields[k] + kept.count, scratch.fields[k], dropped * sizeof(float));
     }
@@ -159,14 +178,18 @@ SplitResult split_rays_with(RayStream rays, float tnear, const Aabb& near_box,
     const SplitBoxes<V> boxes(near_box, near_margin, far_box, far_margin, tnear);
     const std::size_t n = rays.size;
     SplitResult result;
-    for (std::size_t at = 0; at < n; at += V::kWidth) {
+    for_each_block<V>(n, [&]<bool kLast>(std::size_t at, unsigned valid) {
         RayBlock<V> block;
         block.load(rays, at);
         const std::size_t near_at = result.near.count, far_at = result.far.count;
-        const auto sides = boxes.filter(block, valid_lanes<V>(at, n), result);
+        const auto sides = boxes.filter(block, valid, result);
         block.store_packed(sides.far, far_out, far_at);
-        block.store_packed_until(sides.near, rays, near_at, n);
-    }
+        if constexpr (kLast) {
+            block.store_packed_until(sides.near, rays, near_at, n);
+        } else {
+            block.store_packed(sides.near, rays, near_at);
+        }
+    });
     return result;
 }
 
