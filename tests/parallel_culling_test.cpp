@@ -45,5 +45,36 @@ TEST(SpawnedSplits, CullAsSerialOnesAtOneThread) {
     }
 }
 
+// A split that does not spawn filters for both children in one pass where its stream is not
+// needed afterwards (DacrtOptions::serial_copy_factor), so the far child's rays are filtered
+// before the near child's hits lower their bounds, and those hits cull them one level later
+// than in place. That must cost little extra work, measured as above.
+TEST(CopyingSplits, CullAlmostAsInPlaceAtOneThread) {
+    for (const char* name : {"default", "dragon-room:3"}) {
+        Scene scene = load_scene(name);
+        scene.camera.width = 320;
+        scene.camera.height = 180;
+        const FlatScene flat = testing::flat_of(scene);
+        const std::vector<Ray> rays = camera_rays(scene.camera);
+
+        DacrtOptions in_place;
+        in_place.serial_copy_factor = 0;
+        std::vector<Hit> copying_hits(rays.size()), in_place_hits(rays.size());
+        DacrtStats copying, placed;
+        tbb::task_arena one_thread(1);
+        one_thread.execute([&] {
+            copying = trace_dacrt(flat, rays, copying_hits, DacrtOptions{});
+            placed = trace_dacrt(flat, rays, in_place_hits, in_place);
+        });
+        EXPECT_TRUE(testing::hits_identical(in_place_hits, copying_hits)) << name;
+        EXPECT_GT(copying.copied_splits, 0u) << name;
+        EXPECT_EQ(placed.copied_splits, 0u) << name;
+        EXPECT_EQ(placed.most_copied, 0u) << name;
+        // Measured: 1.008 and 0.976 as many pair tests, 1.010 and 1.010 as many box tests.
+        EXPECT_LE(double(copying.pair_tests), 1.03 * double(placed.pair_tests)) << name;
+        EXPECT_LE(double(copying.box_tests), 1.03 * double(placed.box_tests)) << name;
+    }
+}
+
 }  // namespace
 }  // namespace glint

@@ -28,6 +28,13 @@ std::vector<Hit> trace_in_arena(int threads, const FlatScene& flat, const std::v
     return hits;
 }
 
+// The thesis's splits: every split that does not spawn filters its stream in place.
+DacrtOptions in_place() {
+    DacrtOptions o;
+    o.serial_copy_factor = 0;
+    return o;
+}
+
 // Spawn at every node that has two rays, and split in chunks wherever the threads allow:
 // the most concurrency a small case can have.
 DacrtOptions eager_spawning() {
@@ -48,11 +55,12 @@ TEST_P(ParallelSoups, EqualsOracleForEveryThreadCount) {
     for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
         if (!isa_supported(isa)) continue;
         for (int threads : {1, 2, 3, 8, 17}) {
-            for (DacrtOptions options : {DacrtOptions{}, eager_spawning()}) {
+            for (DacrtOptions options : {DacrtOptions{}, eager_spawning(), in_place()}) {
                 options.isa = isa;
                 EXPECT_TRUE(testing::hits_identical(expected, trace_in_arena(threads, flat, rays, options)))
                     << to_string(isa) << ", " << threads << " threads, min work "
-                    << options.parallel_min_work;
+                    << options.parallel_min_work << ", copy factor "
+                    << options.serial_copy_factor;
             }
         }
     }
@@ -122,7 +130,9 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
 }
 
 // Degenerate scenes: every centroid equal, or every triangle huge and nested, so no split
-// separates anything. The depth stays bounded and the answers exact.
+// separates anything. The depth stays bounded and the answers exact. Every ray passes both
+// children's boxes, so the splits that copy rays would hold a copy of every ray per level:
+// the factor bounds what they hold, and past it the splits filter in place.
 TEST(ParallelDacrt, DegenerateScenesStayBoundedAndExact) {
     std::vector<std::array<Vec3, 3>> same_centroid, nested;
     for (int i = 0; i < 2000; ++i) {
@@ -136,10 +146,15 @@ TEST(ParallelDacrt, DegenerateScenesStayBoundedAndExact) {
         const auto rays = testing::mixed_rays(flat, 3000, 41);
         std::vector<Hit> expected(rays.size()), actual(rays.size());
         trace_oracle(flat, rays, expected);
-        const DacrtOptions options;
-        const DacrtStats stats = trace_dacrt(flat, rays, actual, options);
-        EXPECT_TRUE(testing::hits_identical(expected, actual));
-        EXPECT_LE(stats.max_depth, options.balanced_below_depth + 12);
+        for (std::size_t factor : {1, 2, 5}) {
+            DacrtOptions options;
+            options.serial_copy_factor = factor;
+            const DacrtStats stats = trace_dacrt(flat, rays, actual, options);
+            EXPECT_TRUE(testing::hits_identical(expected, actual)) << "factor " << factor;
+            EXPECT_LE(stats.max_depth, options.balanced_below_depth + 12);
+            EXPECT_GT(stats.copied_splits, 0u) << "factor " << factor;
+            EXPECT_LE(stats.most_copied, factor * rays.size()) << "factor " << factor;
+        }
     }
 }
 

@@ -31,6 +31,7 @@
 #include <array>
 #include <atomic>
 #include <bit>
+#include <cassert>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -69,6 +70,12 @@ struct TaskScratch {
     simd::RayStreamStorage dropped;    // the rays a filter drops, while it runs
     LeafScratch leaf;
     DacrtStats stats;                  // this call's counters, summed at the end
+    // The splits that copy the far child's rays without spawning hold at most
+    // DacrtOptions::serial_copy_factor x task_rays rays copied at once: task_rays is the
+    // stream of the task using this scratch when it started (the trace's rays at the root,
+    // a child's at a spawning split).
+    std::size_t task_rays = 0;
+    std::size_t copies_held = 0;
     std::size_t depth = 0;             // the pool's free list it belongs to
 };
 
@@ -127,6 +134,8 @@ public:
             total.triangles_split += s->stats.triangles_split;
             total.max_depth = std::max(total.max_depth, s->stats.max_depth);
             total.chunked_splits += s->stats.chunked_splits;
+            total.copied_splits += s->stats.copied_splits;
+            total.most_copied = std::max(total.most_copied, s->stats.most_copied);
         }
         return total;
     }
@@ -181,11 +190,12 @@ public:
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
-    /// task until it returns. `may_spawn`: whether the caller's stream may be discarded,
-    /// true only when every node above that shares it has spawned (see below).
+    /// task until it returns. `may_discard`: whether nothing reads the caller's stream after
+    /// this node, so that the node may drop the rays neither child keeps; true only when
+    /// every node above that shares the stream split it in one pass (see below).
     void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  simd::RayStream rays, const std::array<std::size_t, 3>& positive,
-                 std::size_t depth, TaskScratch& scratch, bool may_spawn) {
+                 std::size_t depth, TaskScratch& scratch, bool may_discard) {
         DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
@@ -203,20 +213,48 @@ public:
 
         // Near child first, by the majority of the rays' directions along the split axis.
         const bool left_first = 2 * positive[axis] >= rays.size;
-        const std::size_t near_begin = left_first ? tri_begin : tri_mid;
-        const std::size_t near_end = left_first ? tri_mid : tri_end;
-        const std::size_t far_begin = left_first ? tri_mid : tri_begin;
-        const std::size_t far_end = left_first ? tri_end : tri_mid;
         const NodeBounds& near_bounds = left_first ? split.left : split.right;
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
         const Aabb near_box = scene_.grid.world_box(near_bounds.box);
         const Aabb far_box = scene_.grid.world_box(far_bounds.box);
+        const auto near_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
+                                    TaskScratch& task, bool discard) {
+            recurse(left_first ? tri_begin : tri_mid, left_first ? tri_mid : tri_end,
+                    split.array, near_bounds, stream.first(kept.count), kept.positive,
+                    depth + 1, task, discard);
+        };
+        const auto far_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
+                                   TaskScratch& task, bool discard) {
+            recurse(left_first ? tri_mid : tri_begin, left_first ? tri_end : tri_mid,
+                    split.array, far_bounds, stream.first(kept.count), kept.positive,
+                    depth + 1, task, discard);
+        };
 
-        const bool spawn = may_spawn && depth < options_.parallel_max_depth &&
+        const bool spawn = may_discard && depth < options_.parallel_max_depth &&
                            rays.size >= options_.parallel_min_rays &&
                            rays.size * tri_count >= options_.parallel_min_work;
         stats.triangles_split += tri_count;
         stats.box_tests += 2 * rays.size;  // the near and the far filter each test every ray
+        if (!spawn && may_discard &&
+            scratch.copies_held + rays.size <= options_.serial_copy_factor * scratch.task_rays) {
+            // One pass for both children, as a spawning split does, and a copy of the far
+            // child's rays, which it traces after the near child, its bounds lowered to the
+            // keys first: the near child's hits cull it one level later than in place.
+            TaskScratch& far_storage = pool_.acquire(rays.size, depth);
+            const simd::RayStream far_rays = far_storage.rays.view(rays.size);
+            const simd::SplitResult filtered =
+                kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
+                               box_margin(far_box), far_rays);
+            scratch.copies_held += rays.size;
+            ++stats.copied_splits;
+            stats.most_copied = std::max(stats.most_copied, scratch.copies_held);
+            near_child(rays, filtered.near, scratch, true);
+            lower_tfar_to_keys(far_rays.first(filtered.far.count));
+            far_child(far_rays, filtered.far, scratch, true);
+            scratch.copies_held -= rays.size;
+            pool_.release(far_storage);
+            return;
+        }
         if (!spawn) {
             // The far child re-filters the same stream after the near child, whose hits then
             // cull its rays; so the near child's filter must keep every ray (in the stream's
@@ -224,19 +262,17 @@ public:
             const simd::RayStream dropped = scratch.dropped.view(rays.size);
             const simd::FilterResult near =
                 kernels_.partition(rays, starts_.floor, near_box, box_margin(near_box), dropped);
-            recurse(near_begin, near_end, split.array, near_bounds, rays.first(near.count),
-                    near.positive, depth + 1, scratch, false);
+            near_child(rays, near, scratch, false);
             const simd::FilterResult far =
                 kernels_.partition(rays, starts_.floor, far_box, box_margin(far_box), dropped);
-            recurse(far_begin, far_end, split.array, far_bounds, rays.first(far.count),
-                    far.positive, depth + 1, scratch, false);
+            far_child(rays, far, scratch, false);
             return;
         }
         // Parallel: one pass filters for both children; the far child traces its own copy
         // while the near child permutes `rays`. Nothing reads this stream afterwards (every
-        // node above that shares it spawned too), so the rays neither child keeps are dropped.
-        // A large split near the root, where the other threads would wait for it, runs in
-        // parallel chunks instead and copies the near child's rays out too.
+        // node above that shares it split it in one pass too), so the rays neither child
+        // keeps are dropped. A large split near the root, where the other threads would wait
+        // for it, runs in parallel chunks instead and copies the near child's rays out too.
         TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
         const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
         const bool chunked =
@@ -249,6 +285,13 @@ public:
                                       near_scratch->sides)
                     : kernels_.split(rays, starts_.floor, near_box, box_margin(near_box),
                                      far_box, box_margin(far_box), far_rays);
+        // Each child starts a task (TaskScratch::task_rays). No split above this one copied
+        // serially (a node that does not spawn has no descendant that does), so neither
+        // task holds copies yet.
+        assert(scratch.copies_held == 0);
+        scratch.task_rays = filtered.near.count;
+        far_scratch.task_rays = filtered.far.count;
+        far_scratch.copies_held = 0;
         // The far child's copy was filtered before the near child found any hit. If it starts
         // after the near child is done (on this thread, unless another took it at once), its
         // bounds are lowered to the keys first, so that the near child's hits cull it as in
@@ -258,16 +301,14 @@ public:
         std::atomic<bool> near_done{false};
         fork_join(
             [&] {
-                recurse(near_begin, near_end, split.array, near_bounds,
-                        near_rays.first(filtered.near.count), filtered.near.positive,
-                        depth + 1, scratch, true);
+                near_child(near_rays, filtered.near, scratch, true);
                 near_done.store(true, std::memory_order_relaxed);
             },
             [&] {
-                const simd::RayStream far_stream = far_rays.first(filtered.far.count);
-                if (near_done.load(std::memory_order_relaxed)) lower_tfar_to_keys(far_stream);
-                recurse(far_begin, far_end, split.array, far_bounds, far_stream,
-                        filtered.far.positive, depth + 1, far_scratch, true);
+                if (near_done.load(std::memory_order_relaxed)) {
+                    lower_tfar_to_keys(far_rays.first(filtered.far.count));
+                }
+                far_child(far_rays, filtered.far, far_scratch, true);
             });
         pool_.release(far_scratch);
         if (near_scratch) pool_.release(*near_scratch);
@@ -419,8 +460,11 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
-    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.positive, 0,
-                   buffers.scratch.root(), true);
+    TaskScratch& root = buffers.scratch.root();
+    root.task_rays = rays.size();
+    root.copies_held = 0;
+    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.positive, 0, root,
+                   true);
 
     // Reproduce t, u, v of each winner with the same arithmetic.
     parallel_for_index(chunks, [&](std::size_t c) {

@@ -72,6 +72,18 @@ struct DacrtOptions {
     /// the bit, so neither this nor the thread count changes any answer. Those splits copy
     /// the near child's rays too: at most log2(threads) x rays x 32 bytes more memory.
     std::size_t parallel_split_min_rays = std::size_t{1} << 15;
+    /// A split that does not spawn filters its stream in place twice, as the thesis does:
+    /// for the near child, keeping the other rays behind them, then again for the far child
+    /// after the near one. Where nothing reads the stream afterwards (below splits that did
+    /// not keep it either), it may instead filter for both children in one pass, as a
+    /// spawning split does, copying the far child's rays out; the far child then runs after
+    /// the near one, its bounds lowered to the near child's hits. One pass took 13-18% off
+    /// dragon-room:4's reflection frame on a 2-core AVX2 host (docs/performance.md). The
+    /// copies a task holds at once are at most this many times the rays it started with
+    /// (the trace's at the root, a child's at a spawning split); splits past that filter in
+    /// place. So the extra memory is at most this factor times the rays and the spawns'
+    /// copies. 0: always in place.
+    std::size_t serial_copy_factor = 2;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
     /// walls) from the small ones around their centres, so every node along their path keeps
@@ -102,6 +114,8 @@ struct DacrtStats {
     std::size_t triangles_split = 0;  // triangles summed over the nodes that split
     std::size_t max_depth = 0;
     std::size_t chunked_splits = 0;  // splits whose rays were filtered in parallel chunks
+    std::size_t copied_splits = 0;   // splits that copied without spawning (serial_copy_factor)
+    std::size_t most_copied = 0;     // the most rays a task held copied by such splits at once
 };
 
 /// The thesis's serial tracer, as written: traces every ray; hits.size() must equal
