@@ -4,7 +4,7 @@
 //  - Rays move as a structure-of-arrays stream of 32-byte records (simd/ray_stream.h). A
 //    node partitions its stream in place for the near child with the SIMD filter, recurses,
 //    then partitions the same stream for the far child (each child re-filters the parent's
-//    rays, as in Mora's DACRT), so a serial subtree allocates nothing. A record has no
+//    rays, as in Mora's DACRT), so such a subtree allocates nothing. A record has no
 //    tnear: the filters cull from the least tnear of the trace, and the leaves test each
 //    ray's own (simd::RayStarts).
 //  - The two children of a split share rays, and a ray's closest hit must be shared by
@@ -18,6 +18,11 @@
 //    threads. The near child runs first; a far child that starts after it lowers its copy's
 //    bounds to the shared keys. A record's tfar is otherwise a task-local bound for culling,
 //    lowered from the shared key when a leaf finds its ray a hit.
+//  - Where nothing reads a stream after its node (below splits that did not keep theirs),
+//    a split that does not spawn also filters for both children in one pass and copies the
+//    far child's rays, which it traces after the near child, their bounds lowered to the
+//    keys: one pass over the rays instead of two. What a task holds copied is bounded
+//    (DacrtOptions::serial_copy_factor); past that its splits partition in place.
 //  - Near the root, where the other threads would wait for it, a large parallel split runs
 //    in two passes over fixed chunks of rays, each pass in parallel (split_in_chunks), and
 //    gives the near child a copy too. Its streams are the one-pass kernel's, bit for bit.
