@@ -291,6 +291,19 @@ void register_all() {
                     ->UseRealTime()
                     ->MinTime(0.5);
             }
+            // And with every split that does not spawn filtering in place, as the thesis's
+            // do (DacrtOptions::serial_copy_factor), at 1 to all cores.
+            DacrtOptions in_place;
+            in_place.serial_copy_factor = 0;
+            const std::string in_place_name =
+                std::string("dacrt-in-place/") + scene + "/" + to_string(kind);
+            benchmark::RegisterBenchmark(in_place_name.c_str(), BM_Dacrt, std::string(scene),
+                                         kind, in_place)
+                ->DenseRange(1, cores)
+                ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(0.5);
         }
 #if GLINT_HAVE_EMBREE
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {

@@ -70,7 +70,7 @@ TEST(CopyingSplits, CullAlmostAsInPlaceAtOneThread) {
         EXPECT_GT(copying.copied_splits, 0u) << name;
         EXPECT_EQ(placed.copied_splits, 0u) << name;
         EXPECT_EQ(placed.most_copied, 0u) << name;
-        // Measured: 1.008 and 0.976 as many pair tests, 1.010 and 1.010 as many box tests.
+        // Measured: 1.013 and 0.979 times the pair tests, 1.012 times the box tests on both.
         EXPECT_LE(double(copying.pair_tests), 1.03 * double(placed.pair_tests)) << name;
         EXPECT_LE(double(copying.box_tests), 1.03 * double(placed.box_tests)) << name;
     }

@@ -83,7 +83,7 @@ struct DacrtOptions {
     /// (the trace's at the root, a child's at a spawning split); splits past that filter in
     /// place. So the extra memory is at most this factor times the rays and the spawns'
     /// copies. 0: always in place.
-    std::size_t serial_copy_factor = 2;
+    std::size_t serial_copy_factor = 4;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's
     /// walls) from the small ones around their centres, so every node along their path keeps
