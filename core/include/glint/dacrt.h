@@ -77,12 +77,12 @@ struct DacrtOptions {
     /// after the near one. Where nothing reads the stream afterwards (below splits that did
     /// not keep it either), it may instead filter for both children in one pass, as a
     /// spawning split does, copying the far child's rays out; the far child then runs after
-    /// the near one, its bounds lowered to the near child's hits. One pass took 13-18% off
-    /// dragon-room:4's reflection frame on a 2-core AVX2 host (docs/performance.md). The
+    /// the near one, its bounds lowered to the near child's hits. On a 2-core AVX2 host one
+    /// pass took 12-17% off dragon-room:4's reflection frames (docs/performance.md). The
     /// copies a task holds at once are at most this many times the rays it started with
     /// (the trace's at the root, a child's at a spawning split); splits past that filter in
-    /// place. So the extra memory is at most this factor times the rays and the spawns'
-    /// copies. 0: always in place.
+    /// place. So these copies add at most this factor times the memory of the trace's rays
+    /// and of the spawned children's streams. 0: always in place.
     std::size_t serial_copy_factor = 4;
 
     /// trace_dacrt only. The median split cannot separate a few huge triangles (a room's

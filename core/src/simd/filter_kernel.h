@@ -108,7 +108,7 @@ unsigned valid_lanes(std::size_t at, std::size_t n) {
 /// Calls block(at, valid) for each block of a stream of n rays, with valid = its lanes that
 /// are rays, and kLast = whether it is the last block and masked. Only that block may write
 /// past the stream's end, so only it needs store_packed_until; with that check in the loop,
-/// GCC kept every block's vectors on the stack for it, doubling the stores of the filters.
+/// GCC kept every block's vectors on the stack for it, eight more stores a block.
 template <typename V, typename Block>
 [[gnu::always_inline]] inline void for_each_block(std::size_t n, Block&& block) {
     constexpr std::size_t W = V::kWidth;
