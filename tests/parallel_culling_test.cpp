@@ -17,30 +17,40 @@
 namespace glint {
 namespace {
 
+// A scene's camera rays at 320x180 (most of them stop at the first surface), traced at one
+// thread, where the schedule is fixed, with the default options and with `other`.
+struct OneThreadTraces {
+    std::vector<Hit> default_hits, other_hits;
+    DacrtStats default_stats, other_stats;
+};
+
+OneThreadTraces trace_at_one_thread(const char* scene_name, const DacrtOptions& other) {
+    Scene scene = load_scene(scene_name);
+    scene.camera.width = 320;
+    scene.camera.height = 180;
+    const FlatScene flat = testing::flat_of(scene);
+    const std::vector<Ray> rays = camera_rays(scene.camera);
+    OneThreadTraces traces{std::vector<Hit>(rays.size()), std::vector<Hit>(rays.size()), {}, {}};
+    tbb::task_arena one_thread(1);
+    one_thread.execute([&] {
+        traces.default_stats = trace_dacrt(flat, rays, traces.default_hits, DacrtOptions{});
+        traces.other_stats = trace_dacrt(flat, rays, traces.other_hits, other);
+    });
+    return traces;
+}
+
 TEST(SpawnedSplits, CullAsSerialOnesAtOneThread) {
     for (const char* name : {"default", "dragon-room:3"}) {
-        Scene scene = load_scene(name);
-        scene.camera.width = 320;  // camera rays: most of them stop at the first surface
-        scene.camera.height = 180;
-        const FlatScene flat = testing::flat_of(scene);
-        const std::vector<Ray> rays = camera_rays(scene.camera);
-
         DacrtOptions serial;
         serial.parallel_max_depth = 0;
-        std::vector<Hit> spawned_hits(rays.size()), serial_hits(rays.size());
-        DacrtStats spawned_stats, serial_stats;
-        tbb::task_arena one_thread(1);
-        one_thread.execute([&] {
-            spawned_stats = trace_dacrt(flat, rays, spawned_hits, DacrtOptions{});
-            serial_stats = trace_dacrt(flat, rays, serial_hits, serial);
-        });
-        EXPECT_TRUE(testing::hits_identical(serial_hits, spawned_hits)) << name;
+        const OneThreadTraces t = trace_at_one_thread(name, serial);
+        EXPECT_TRUE(testing::hits_identical(t.other_hits, t.default_hits)) << name;
         // The trees are the same; only the culling can differ. When the far child ran first
         // and kept its copy's bounds, these ratios were 1.04 and 1.36 (pairs) and 1.33 and
         // 1.07 (boxes).
-        EXPECT_LE(double(spawned_stats.pair_tests), 1.02 * double(serial_stats.pair_tests))
+        EXPECT_LE(double(t.default_stats.pair_tests), 1.02 * double(t.other_stats.pair_tests))
             << name;
-        EXPECT_LE(double(spawned_stats.box_tests), 1.06 * double(serial_stats.box_tests))
+        EXPECT_LE(double(t.default_stats.box_tests), 1.06 * double(t.other_stats.box_tests))
             << name;
     }
 }
@@ -51,22 +61,12 @@ TEST(SpawnedSplits, CullAsSerialOnesAtOneThread) {
 // than in place. That must cost little extra work, measured as above.
 TEST(CopyingSplits, CullAlmostAsInPlaceAtOneThread) {
     for (const char* name : {"default", "dragon-room:3"}) {
-        Scene scene = load_scene(name);
-        scene.camera.width = 320;
-        scene.camera.height = 180;
-        const FlatScene flat = testing::flat_of(scene);
-        const std::vector<Ray> rays = camera_rays(scene.camera);
-
         DacrtOptions in_place;
         in_place.serial_copy_factor = 0;
-        std::vector<Hit> copying_hits(rays.size()), in_place_hits(rays.size());
-        DacrtStats copying, placed;
-        tbb::task_arena one_thread(1);
-        one_thread.execute([&] {
-            copying = trace_dacrt(flat, rays, copying_hits, DacrtOptions{});
-            placed = trace_dacrt(flat, rays, in_place_hits, in_place);
-        });
-        EXPECT_TRUE(testing::hits_identical(in_place_hits, copying_hits)) << name;
+        const OneThreadTraces t = trace_at_one_thread(name, in_place);
+        const DacrtStats& copying = t.default_stats;
+        const DacrtStats& placed = t.other_stats;
+        EXPECT_TRUE(testing::hits_identical(t.other_hits, t.default_hits)) << name;
         EXPECT_GT(copying.copied_splits, 0u) << name;
         EXPECT_EQ(placed.copied_splits, 0u) << name;
         EXPECT_EQ(placed.most_copied, 0u) << name;
