@@ -293,10 +293,9 @@ public:
         // Each child starts a task (TaskScratch::task_rays). No split above this one copied
         // serially (a node that does not spawn has no descendant that does), so neither
         // task holds copies yet.
-        assert(scratch.copies_held == 0);
+        assert(scratch.copies_held == 0 && far_scratch.copies_held == 0);
         scratch.task_rays = filtered.near.count;
         far_scratch.task_rays = filtered.far.count;
-        far_scratch.copies_held = 0;
         // The far child's copy was filtered before the near child found any hit. If it starts
         // after the near child is done (on this thread, unless another took it at once), its
         // bounds are lowered to the keys first, so that the near child's hits cull it as in

@@ -114,7 +114,7 @@ template <typename V, typename Block>
     constexpr std::size_t W = V::kWidth;
     std::size_t at = 0;
     for (; at + W <= n; at += W) block.template operator()<false>(at, (1u << W) - 1);
-    if (at < n) block.template operator()<true>(at, (1u << (n - at)) - 1);
+    if (at < n) block.template operator()<true>(at, valid_lanes<V>(at, n));
 }
 
 /// The PartitionKernel of kernels.h.
