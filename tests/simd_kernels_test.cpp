@@ -159,8 +159,8 @@ Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
         const Vec3 origin = s.origin(i);
         const Vec3 inv{safe_inverse(s.fields[simd::dx][i]), safe_inverse(s.fields[simd::dy][i]),
                        safe_inverse(s.fields[simd::dz][i])};
-        const bool keep = ray_overlaps_box(origin, inv, tnear, s.fields[simd::tfar][i], box,
-                                           box_margin(box) + ray_margin(origin));
+        const bool keep = ray_overlaps_box(origin, inv, ray_margin(origin), tnear,
+                                           s.fields[simd::tfar][i], box, box_margin(box));
         (keep ? kept.ids : kept.dropped).push_back(s.ray_id(i));
         for (int axis = 0; axis < 3; ++axis) {
             if (keep && s.direction(i)[axis] >= 0) ++kept.positive[axis];

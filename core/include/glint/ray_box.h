@@ -55,14 +55,19 @@ inline float box_margin(const Aabb& b) {
     return kBoxMarginRelative * (lo > hi ? lo : hi);
 }
 
-/// Does the ray pass through the box, widened by margin (the box's plus the ray's), at some
-/// t in [tnear, tmax]? Conservative; never NaN.
-inline bool ray_overlaps_box(Vec3 origin, Vec3 inv_direction, float tnear, float tmax,
-                             const Aabb& b, float margin) {
+/// Does the ray pass through the box at some t in [tnear, tmax], with each slab widened by
+/// the box's margin and the ray's? Conservative; never NaN. The box's margin moves the box's
+/// planes out and the ray's shifts the origin away from each of them, so that a filter
+/// computes the moved planes once per box and the shifted origins once per ray, whatever the
+/// number of boxes it tests the ray against.
+inline bool ray_overlaps_box(Vec3 origin, Vec3 inv_direction, float ray_margin, float tnear,
+                             float tmax, const Aabb& b, float box_margin) {
     float t_enter = tnear, t_exit = tmax;
     for (int axis = 0; axis < 3; ++axis) {
-        const float t0 = (b.lo[axis] - margin - origin[axis]) * inv_direction[axis];
-        const float t1 = (b.hi[axis] + margin - origin[axis]) * inv_direction[axis];
+        const float t0 = ((b.lo[axis] - box_margin) - (origin[axis] + ray_margin)) *
+                         inv_direction[axis];
+        const float t1 = ((b.hi[axis] + box_margin) - (origin[axis] - ray_margin)) *
+                         inv_direction[axis];
         const float lo = t0 < t1 ? t0 : t1;
         const float hi = t0 < t1 ? t1 : t0;
         t_enter = lo > t_enter ? lo : t_enter;
@@ -72,7 +77,8 @@ inline bool ray_overlaps_box(Vec3 origin, Vec3 inv_direction, float tnear, float
 }
 
 inline bool ray_overlaps_box(const RaySlab& r, const Aabb& b, float margin_of_box, float tmax) {
-    return ray_overlaps_box(r.origin, r.inv_direction, r.tnear, tmax, b, margin_of_box + r.margin);
+    return ray_overlaps_box(r.origin, r.inv_direction, r.margin, r.tnear, tmax, b,
+                            margin_of_box);
 }
 
 }  // namespace glint

@@ -17,15 +17,25 @@
 
 namespace glint::simd {
 
-/// A box, and where the rays start, broadcast.
+/// A box's planes, moved out by its margin, and where the rays start, broadcast.
 template <typename V>
 struct BoxLanes {
-    V lo[3], hi[3], margin, tnear;
+    V lo[3], hi[3], tnear;
     BoxLanes(const Aabb& box, float box_margin, float tnear_floor)
-        : lo{V::broadcast(box.lo.x), V::broadcast(box.lo.y), V::broadcast(box.lo.z)},
-          hi{V::broadcast(box.hi.x), V::broadcast(box.hi.y), V::broadcast(box.hi.z)},
-          margin(V::broadcast(box_margin)),
-          tnear(V::broadcast(tnear_floor)) {}
+        : tnear(V::broadcast(tnear_floor)) {
+        for (int axis = 0; axis < 3; ++axis) {
+            lo[axis] = V::broadcast(box.lo[axis] - box_margin);
+            hi[axis] = V::broadcast(box.hi[axis] + box_margin);
+        }
+    }
+};
+
+/// What a block's slab tests against every box share: the inverse directions, and the
+/// origins shifted by the rays' margins, up for the boxes' low planes and down for their
+/// high ones.
+template <typename V>
+struct SlabLanes {
+    V inv[3], o_low[3], o_high[3];
 };
 
 /// A block of W records, one vector per field.
@@ -37,24 +47,29 @@ struct RayBlock {
         for (int k = 0; k < kRayFields; ++k) f[k] = V::load(rays.fields[k] + at);
     }
 
-    /// safe_inverse of the directions, per lane: the same select and the same division.
-    void inverse_directions(V inv[3]) const {
+    /// Per lane: safe_inverse of the directions (the same select and the same division) and
+    /// the origins plus and minus ray_margin, as ray_overlaps_box computes them.
+    SlabLanes<V> slab() const {
+        SlabLanes<V> s;
         const V tiny = V::broadcast(kTinyDirection);
+        const V o[3] = {f[ox], f[oy], f[oz]};
+        const V margin = V::broadcast(kBoxMarginRelative) *
+                         max(max(abs(o[0]), abs(o[1])), abs(o[2]));
         for (int axis = 0; axis < 3; ++axis) {
             const V d = f[dx + axis];
-            inv[axis] = V::broadcast(1.0f) / select(abs(d) < tiny, flip_sign(tiny, d), d);
+            s.inv[axis] = V::broadcast(1.0f) / select(abs(d) < tiny, flip_sign(tiny, d), d);
+            s.o_low[axis] = o[axis] + margin;
+            s.o_high[axis] = o[axis] - margin;
         }
+        return s;
     }
 
-    /// ray_overlaps_box per lane, with margin = box margin + ray_margin(origin), as bits.
-    unsigned overlaps(const BoxLanes<V>& box, const V inv[3]) const {
-        const V o[3] = {f[ox], f[oy], f[oz]};
-        const V margin = box.margin + V::broadcast(kBoxMarginRelative) *
-                                          max(max(abs(o[0]), abs(o[1])), abs(o[2]));
+    /// ray_overlaps_box per lane, as bits.
+    unsigned overlaps(const BoxLanes<V>& box, const SlabLanes<V>& s) const {
         V t_enter = box.tnear, t_exit = f[tfar];
         for (int axis = 0; axis < 3; ++axis) {
-            const V t0 = (box.lo[axis] - margin - o[axis]) * inv[axis];
-            const V t1 = (box.hi[axis] + margin - o[axis]) * inv[axis];
+            const V t0 = (box.lo[axis] - s.o_low[axis]) * s.inv[axis];
+            const V t1 = (box.hi[axis] - s.o_high[axis]) * s.inv[axis];
             t_enter = max(min(t0, t1), t_enter);
             t_exit = min(max(t1, t0), t_exit);
         }
@@ -128,9 +143,7 @@ FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
     for_each_block<V>(n, [&]<bool kLast>(std::size_t at, unsigned valid) {
         RayBlock<V> block;
         block.load(rays, at);
-        V inv[3];
-        block.inverse_directions(inv);
-        const unsigned keep = block.overlaps(lanes, inv) & valid;
+        const unsigned keep = block.overlaps(lanes, block.slab()) & valid;
         const unsigned drop = valid & ~keep;
         if constexpr (kLast) {
             block.store_packed_until(keep, rays, kept.count, n);
@@ -161,9 +174,8 @@ struct SplitBoxes {
     };
     /// The lanes of `valid` that may hit inside each box, counted into `result`.
     Sides filter(const RayBlock<V>& block, unsigned valid, SplitResult& result) const {
-        V inv[3];
-        block.inverse_directions(inv);  // once for both boxes
-        const Sides sides{block.overlaps(near, inv) & valid, block.overlaps(far, inv) & valid};
+        const SlabLanes<V> slab = block.slab();  // once for both boxes
+        const Sides sides{block.overlaps(near, slab) & valid, block.overlaps(far, slab) & valid};
         block.count(sides.near, result.near);
         block.count(sides.far, result.far);
         return sides;
