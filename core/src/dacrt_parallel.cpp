@@ -359,7 +359,8 @@ private:
     bool cheaper_as_leaf(std::size_t rays, std::size_t triangles) const {
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
         return rays * triangles < options_.parallel_min_work &&
-               16 * rays <= options_.leaf_cost_ratio * isa_lanes_ * log2_triangles;
+               16 * 16 * rays <=
+                   options_.leaf_cost_ratio * isa_lanes_ * isa_lanes_ * log2_triangles;
     }
 
     /// Lowers each record's tfar to the t of its ray's key: the closest hit found so far by
