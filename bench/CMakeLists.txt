@@ -20,3 +20,14 @@ else()
     message(STATUS "Embree 3 not found: glint_bench is built without the Embree peer")
     target_compile_definitions(glint_bench PRIVATE GLINT_HAVE_EMBREE=0)
 endif()
+
+# glint_ab: two builds of the tracer, loaded as shared objects, frame by frame in one
+# process (scripts/ab-builds makes the objects).
+add_executable(glint_ab
+    paired_builds.cpp
+    tracer_build.cpp
+    bench_scenes.cpp
+    machine_context.cpp
+)
+target_link_libraries(glint_ab PRIVATE glint::core glint::flags benchmark::benchmark
+    ${CMAKE_DL_LIBS})

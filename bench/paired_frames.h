@@ -1,11 +1,12 @@
 #pragma once
-// Times two ways of doing the same frame in turn, for thread scaling: every iteration runs
-// both, alternating which goes first, so that a slow spell of the machine falls on both (on
-// these shared machines a spell shorter than a frame pair still falls on one). Each timed
-// frame follows an untimed one of its own side: a frame right after the other side's pays
-// for waking the workers, which slept through it, and for caches full of the other side's
-// data, and a renderer's consecutive frames do not. On the full dragon here that was 3-11%
-// of a 2-thread frame and 1-5% of a 1-thread one (medians of 8 rounds of 5 frames a side).
+// Times two ways of doing the same frame in turn (two thread counts, or two builds of the
+// tracer): every iteration runs both, alternating which goes first, so that a slow spell of
+// the machine falls on both (on these shared machines a spell shorter than a frame pair
+// still falls on one). Each timed frame follows an untimed one of its own side: a frame
+// right after the other side's pays for waking the workers, which slept through it, and for
+// caches full of the other side's data, and a renderer's consecutive frames do not. On the
+// full dragon here that was 3-11% of a 2-thread frame and 1-5% of a 1-thread one (medians of
+// 8 rounds of 5 frames a side).
 
 #include <benchmark/benchmark.h>
 
@@ -13,46 +14,58 @@
 
 namespace glint::bench {
 
-/// Runs the benchmark loop over frame pairs: `one()` is the 1-thread frame and `many()` the
-/// frame at the case's thread count, each run twice an iteration and timed the second
-/// time. The iteration's manual time is the timed `many` frame (the case must use
-/// UseManualTime); sets the counters ms_1_thread, ms_threads and speedup (the timed
-/// 1-thread frames' total over the others').
-template <typename One, typename Many>
-void time_frame_pairs(benchmark::State& state, One&& one, Many&& many) {
+/// Each side's timed seconds, summed over the iterations.
+struct PairedSeconds {
+    double first = 0, second = 0;
+};
+
+/// Runs the benchmark loop over frame pairs: `first()` and `second()` each run twice an
+/// iteration, timed the second time, the side that goes first alternating. The iteration's
+/// manual time is the timed `second` frame (the case must use UseManualTime).
+template <typename First, typename Second>
+PairedSeconds time_pairs(benchmark::State& state, First&& first, Second&& second) {
     const auto seconds_of = [](auto&& frame) {
         const auto start = std::chrono::steady_clock::now();
         frame();
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
-    double one_seconds = 0, many_seconds = 0;
-    bool one_first = true;
+    PairedSeconds total;
+    bool first_first = true;
     for (auto _ : state) {
-        double this_one = 0, this_many = 0;
-        const auto run_one = [&] {
-            one();
-            this_one = seconds_of(one);
+        double this_first = 0, this_second = 0;
+        const auto run_first = [&] {
+            first();
+            this_first = seconds_of(first);
         };
-        const auto run_many = [&] {
-            many();
-            this_many = seconds_of(many);
+        const auto run_second = [&] {
+            second();
+            this_second = seconds_of(second);
         };
-        if (one_first) {
-            run_one();
-            run_many();
+        if (first_first) {
+            run_first();
+            run_second();
         } else {
-            run_many();
-            run_one();
+            run_second();
+            run_first();
         }
-        one_seconds += this_one;
-        many_seconds += this_many;
-        state.SetIterationTime(this_many);
-        one_first = !one_first;
+        total.first += this_first;
+        total.second += this_second;
+        state.SetIterationTime(this_second);
+        first_first = !first_first;
     }
+    return total;
+}
+
+/// time_pairs for thread scaling: `one()` is the 1-thread frame and `many()` the frame at
+/// the case's thread count. Sets the counters ms_1_thread, ms_threads and speedup (the
+/// timed 1-thread frames' total over the others').
+template <typename One, typename Many>
+void time_frame_pairs(benchmark::State& state, One&& one, Many&& many) {
+    const PairedSeconds seconds = time_pairs(state, one, many);
     const auto iterations = static_cast<double>(state.iterations());
-    state.counters["ms_1_thread"] = 1e3 * one_seconds / iterations;
-    state.counters["ms_threads"] = 1e3 * many_seconds / iterations;
-    state.counters["speedup"] = one_seconds / many_seconds;
+    state.counters["ms_1_thread"] = 1e3 * seconds.first / iterations;
+    state.counters["ms_threads"] = 1e3 * seconds.second / iterations;
+    state.counters["speedup"] = seconds.first / seconds.second;
 }
 
 }  // namespace glint::bench
