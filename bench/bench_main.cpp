@@ -221,6 +221,55 @@ void BM_Embree(benchmark::State& state, std::string scene_name, RayKind kind, Em
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Glint's frame and Embree's in turn (paired_frames.h), in one arena of N threads: on this
+// machine, whose speed drifts by tens of percent within minutes, the separate cases above
+// compare Glint and Embree at different moments even when interleaved. Counters: ms_embree
+// and ms_glint (means), and glint_speedup, Embree's time over Glint's (above 1, Glint's
+// frame is the shorter).
+void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind kind,
+                      EmbreeMode mode) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> reference(rays.size()), hits(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);
+    const auto threads = static_cast<int>(state.range(0));
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    std::vector<RTCRayHit> embree_hits;
+    std::unique_ptr<EmbreeScene> embree;
+    arena.execute([&] {
+        embree = std::make_unique<EmbreeScene>(s.flat, RTC_BUILD_QUALITY_LOW,
+                                               mode == EmbreeMode::refit);
+    });
+    FlatScene flat;
+    DacrtWorkspace workspace;
+    const auto embree_frame = [&] {
+        arena.execute([&] {
+            embree->update(s.flat);
+            embree->trace(rays, embree_hits);
+        });
+    };
+    const auto glint_frame = [&] {
+        arena.execute([&] {
+            flatten(s.scene, flat);
+            trace_dacrt(flat, rays, hits, DacrtOptions{}, workspace);
+        });
+    };
+    for (int i = 0; i < 5; ++i) embree_frame(), glint_frame();  // untimed, as in BM_Dacrt
+    const PairedSeconds seconds = time_pairs(state, embree_frame, glint_frame);
+    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+        state.SkipWithError("hits differ from the serial reference");
+        return;
+    }
+    const auto iterations = static_cast<double>(state.iterations());
+    state.counters["ms_embree"] = 1e3 * seconds.first / iterations;
+    state.counters["ms_glint"] = 1e3 * seconds.second / iterations;
+    state.counters["glint_speedup"] = seconds.first / seconds.second;
+    state.counters["same_prim_as_glint"] = agreement(embree_hits, reference);
+    state.counters["threads"] = threads;
+}
+
 void register_embree(const char* scene, RayKind kind, int cores) {
     const std::pair<EmbreeMode, const char*> modes[] = {{EmbreeMode::rebuild_low, "embree-rebuild-low"},
                                                         {EmbreeMode::refit, "embree-refit"},
@@ -232,6 +281,19 @@ void register_embree(const char* scene, RayKind kind, int cores) {
             ->ArgName("threads")
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime()
+            ->MinTime(0.5);
+    }
+    const std::pair<EmbreeMode, const char*> paired[] = {
+        {EmbreeMode::rebuild_low, "glint-vs-embree-low"},
+        {EmbreeMode::refit, "glint-vs-embree-refit"}};
+    for (const auto& [mode, label] : paired) {
+        const std::string name = std::string(label) + "/" + scene + "/" + to_string(kind);
+        benchmark::RegisterBenchmark(name.c_str(), BM_GlintVsEmbree, std::string(scene), kind,
+                                     mode)
+            ->DenseRange(1, cores)
+            ->ArgName("threads")
+            ->Unit(benchmark::kMillisecond)
+            ->UseManualTime()
             ->MinTime(0.5);
     }
 }
