@@ -47,11 +47,10 @@ struct DacrtOptions {
     /// and partitioning over its triangles, and one triangle's share of a pass costs about
     /// as much as 12 to 24 ray-triangle tests of the 16-lane leaf (measured, see
     /// docs/performance.md), so testing every pair is cheaper. Narrower ISAs' leaves are
-    /// slower: an ISA of W lanes uses the ratio x (W / 16)^2. Squared, not W / 16, because
-    /// a narrower ISA also tends to run on narrower units: on the second host (AVX2 on
-    /// 128-bit units, which take a ymm operation in two halves) W / 16 made the full
-    /// dragon's frames 7-15% slower than this (docs/performance.md). 0: the thesis's rule
-    /// alone.
+    /// slower: an ISA of W lanes uses the ratio x (W / 16)^2. Squared, not W / 16: on the
+    /// second host (AVX2 on 128-bit units, which take a ymm operation in two halves) W / 16
+    /// kept far too many pairs, and the full dragon's frames were 7-15% slower than with
+    /// a quarter of its limit (docs/tracer.md). 0: the thesis's rule alone.
     std::size_t leaf_cost_ratio = 16;
 
     // trace_dacrt only: when a split runs its two children as parallel tasks. Below these
