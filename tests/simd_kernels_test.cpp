@@ -2,7 +2,8 @@
 //  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit; both with
-//    every ray's own tnear read by its id, and with one tnear for all;
+//    every ray's own tnear read by its id, and with one tnear for all; and on a grid of
+//    exact edge cases (zero det, u, v, t and u + v - det, of either sign);
 //  - the filters (the partition, and the split into both children at once) against
 //    ray_overlaps_box from the floor of the rays' starts: the rays kept, their order, the
 //    counts of positive directions, every field moved with its ray, nothing written past
@@ -54,22 +55,13 @@ simd::RayStarts starts_of(std::span<const Ray> rays) {
     return simd::RayStarts::of(rays, least, greatest);
 }
 
-// One leaf of `ray_count` rays against every triangle of `flat`, from the kernel and from
-// the scalar test. `one_start`: every ray starts at one tnear, which the kernel broadcasts;
-// else each has its own, which the kernel reads by id.
+// One leaf of `rays` against every triangle of `flat`, from the kernel and from the scalar
+// test. Every fifth traceable ray starts with an earlier hit (from `rng`).
 void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& flat,
-                                     std::size_t ray_count, bool one_start, std::mt19937& rng,
+                                     std::span<const Ray> rays, std::mt19937& rng,
                                      const std::string& where) {
-    const std::size_t count = flat.triangles.size();
-    auto rays = testing::mixed_rays(flat, ray_count, 1000 * count + ray_count);
-    rays[0].origin.x = std::nanf("");
-    if (one_start) {
-        for (Ray& r : rays) r.tnear = 0.25f;
-    }
+    const std::size_t count = flat.triangles.size(), ray_count = rays.size();
     const simd::RayStarts starts = starts_of(rays);
-    if (one_start) {
-        ASSERT_EQ(starts.by_id, nullptr) << where;
-    }
     simd::RayStreamStorage storage;
     const simd::RayStream stream = reversed_stream_of(rays, storage);
     // In stream order, as the kernel sees them: ray r is at ray_count - 1 - r.
@@ -104,6 +96,21 @@ void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& f
     }
 }
 
+// The same for `ray_count` of mixed_rays, the first with a NaN origin. `one_start`: every
+// ray starts at one tnear, which the kernel broadcasts; else each has its own, which the
+// kernel reads by id.
+void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& flat,
+                                     std::size_t ray_count, bool one_start, std::mt19937& rng,
+                                     const std::string& where) {
+    auto rays = testing::mixed_rays(flat, ray_count, 1000 * flat.triangles.size() + ray_count);
+    rays[0].origin.x = std::nanf("");
+    if (one_start) {
+        for (Ray& r : rays) r.tnear = 0.25f;
+        ASSERT_EQ(starts_of(rays).by_id, nullptr) << where;
+    }
+    expect_leaf_matches_scalar_test(kernel, flat, rays, rng, where);
+}
+
 TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
     std::mt19937 rng(77);
     // Up to 40 triangles, and across the leaf's batches of simd::kLeafBatch.
@@ -134,6 +141,51 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
                 }
             }
         }
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+// Random rays seldom give the test's exact edge cases: det, u, v, u + v - det or t exactly
+// zero, with either sign. Small integer triangles and rays on a grid give them all: rays in
+// a triangle's plane, through its vertices and along its edges, from points on its plane,
+// in both orientations of each triangle.
+TEST(LeafKernel, EveryIsaMatchesTheScalarTestOnExactEdgeCases) {
+    std::vector<std::array<Vec3, 3>> triangles;
+    for (const Vec3 offset : {Vec3{0, 0, 0}, Vec3{1, -1, 0}}) {
+        const Vec3 a = offset, b = offset + Vec3{2, 0, 0}, c = offset + Vec3{0, 2, 0};
+        triangles.push_back({a, b, c});
+        triangles.push_back({a, c, b});  // the other winding: det of the other sign
+        triangles.push_back({a, b, offset + Vec3{0, 0, 2}});
+        triangles.push_back({a, a, b});  // zero area
+    }
+    const FlatScene flat = testing::make_flat(triangles);
+    std::vector<Ray> rays;
+    for (float ox : {-0.0f, 0.0f, 1.0f}) {
+        for (float oy : {0.0f, 1.0f}) {
+            for (float oz : {-1.0f, -0.0f, 0.0f, 1.0f}) {
+                for (float dx : {-1.0f, 0.0f, 1.0f}) {
+                    for (float dy : {-1.0f, -0.0f, 1.0f}) {
+                        for (float dz : {-1.0f, 0.0f, 1.0f}) {
+                            Ray r;
+                            r.origin = {ox, oy, oz};
+                            r.direction = {dx, dy, dz};
+                            r.tnear = 0;
+                            r.tfar = kInfinity;
+                            rays.push_back(r);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    std::mt19937 rng(79);
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        expect_leaf_matches_scalar_test(simd::kernels(isa).leaf, flat, rays, rng,
+                                        std::string(to_string(isa)));
+        if (::testing::Test::HasFatalFailure()) return;
     }
     EXPECT_GE(isas_tested, 2);
 }

@@ -1,12 +1,13 @@
 #pragma once
 // The leaf's all-pairs test, written once against a vector type V (VFloat1/4/8/16): W rays
 // of the stream in the lanes, one triangle at a time broadcast to all of them, from a batch
-// of the triangles' data copied together first (kLeafBatch). Per lane it performs exactly
-// the float operations of intersect_moller_trumbore (moller_trumbore.h), in the same order,
-// and the tie rule of ray.h; u and v are not needed here (the tracer recomputes them for
-// the winner). The last block's lanes past the stream's end compute on whatever the slack
-// holds and are stored only into the slack of `best`. Include it only after the vector
-// type, inside the target region of its ISA.
+// of the triangles' data copied together first (kLeafBatch). Per lane it performs the
+// float arithmetic of intersect_moller_trumbore (moller_trumbore.h) in the same order, with
+// its sign flips, which are exact, placed otherwise (see intersect_batch), so that every
+// value it tests is that test's, bit for bit; and the tie rule of ray.h. u and v are not
+// needed here (the tracer recomputes them for the winner). The last block's lanes past the
+// stream's end compute on whatever the slack holds and are stored only into the slack of
+// `best`. Include it only after the vector type, inside the target region of its ISA.
 
 #include <algorithm>
 #include <bit>
@@ -71,13 +72,12 @@ void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle
             const V cx = sy * dz - sz * dy, cy = sz * dx - sx * dz, cz = sx * dy - sy * dx;
             const V ngx = V::broadcast(tri.ng[0]), ngy = V::broadcast(tri.ng[1]),
                     ngz = V::broadcast(tri.ng[2]);
-            // det = -d.ng, u = e2.c, v = -(e1.c), t = s.ng; each sign flip is exact, so the
-            // test below is intersect_moller_trumbore's, bit for bit, in fewer operations.
-            // With the sign of det moved onto u, v and t, as there (for d.ng = 0 or NaN the
-            // test fails either way, as it does there):
-            //   |det| = |d.ng|, v' = (e1.c) ^ sign(d.ng), u' = -((e2.c) ^ sign(d.ng)),
-            // so u' >= 0 is "u_neg <= 0" below, and u' + v' (addition commutes) is
-            // v' - u_neg, since x - y is x + (-y) in IEEE 754.
+            // The scalar test takes det = -(d.ng), u = e2.c, v = -(e1.c), t = s.ng, and
+            // flips the signs of u, v and t where det < 0. Sign flips are exact, so the same
+            // values come from fewer flips: |det| = |d.ng|, v' = (e1.c) ^ sign(d.ng) and
+            // u' = -u_neg with u_neg = (e2.c) ^ sign(d.ng) (where d.ng is 0 or NaN the test
+            // fails either way). u' >= 0 is then u_neg <= 0, and u' + v' is v' - u_neg
+            // (addition commutes, and x - y is x + (-y) in IEEE 754).
             const V d_dot_ng = dx * ngx + dy * ngy + dz * ngz;
             const V abs_det = abs(d_dot_ng);
             const V u_neg = flip_sign(V::broadcast(tri.e2[0]) * cx + V::broadcast(tri.e2[1]) * cy +
