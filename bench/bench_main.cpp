@@ -262,10 +262,7 @@ void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind k
         state.SkipWithError("hits differ from the serial reference");
         return;
     }
-    const auto iterations = static_cast<double>(state.iterations());
-    state.counters["ms_embree"] = 1e3 * seconds.first / iterations;
-    state.counters["ms_glint"] = 1e3 * seconds.second / iterations;
-    state.counters["glint_speedup"] = seconds.first / seconds.second;
+    set_pair_counters(state, seconds, "ms_embree", "ms_glint", "glint_speedup");
     state.counters["same_prim_as_glint"] = agreement(embree_hits, reference);
     state.counters["threads"] = threads;
 }

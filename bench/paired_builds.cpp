@@ -51,10 +51,7 @@ void BM_PairedBuilds(benchmark::State& state, TracerBuild* a, TracerBuild* b,
         state.SkipWithError("a build's hits differ from this program's tracer's");
         return;
     }
-    const auto iterations = static_cast<double>(state.iterations());
-    state.counters["ms_a"] = 1e3 * seconds.first / iterations;
-    state.counters["ms_b"] = 1e3 * seconds.second / iterations;
-    state.counters["b_speedup"] = seconds.first / seconds.second;
+    set_pair_counters(state, seconds, "ms_a", "ms_b", "b_speedup");
     state.counters["threads"] = static_cast<double>(threads);
 }
 

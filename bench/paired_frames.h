@@ -56,16 +56,23 @@ PairedSeconds time_pairs(benchmark::State& state, First&& first, Second&& second
     return total;
 }
 
+/// Sets counter `first_ms` to the first side's mean timed frame in milliseconds,
+/// `second_ms` to the second's, and `ratio` to the first side's total over the second's.
+inline void set_pair_counters(benchmark::State& state, const PairedSeconds& seconds,
+                              const char* first_ms, const char* second_ms, const char* ratio) {
+    const auto iterations = static_cast<double>(state.iterations());
+    state.counters[first_ms] = 1e3 * seconds.first / iterations;
+    state.counters[second_ms] = 1e3 * seconds.second / iterations;
+    state.counters[ratio] = seconds.first / seconds.second;
+}
+
 /// time_pairs for thread scaling: `one()` is the 1-thread frame and `many()` the frame at
 /// the case's thread count. Sets the counters ms_1_thread, ms_threads and speedup (the
 /// timed 1-thread frames' total over the others').
 template <typename One, typename Many>
 void time_frame_pairs(benchmark::State& state, One&& one, Many&& many) {
-    const PairedSeconds seconds = time_pairs(state, one, many);
-    const auto iterations = static_cast<double>(state.iterations());
-    state.counters["ms_1_thread"] = 1e3 * seconds.first / iterations;
-    state.counters["ms_threads"] = 1e3 * seconds.second / iterations;
-    state.counters["speedup"] = seconds.first / seconds.second;
+    set_pair_counters(state, time_pairs(state, one, many), "ms_1_thread", "ms_threads",
+                      "speedup");
 }
 
 }  // namespace glint::bench
