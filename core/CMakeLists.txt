@@ -26,6 +26,7 @@ add_library(glint_core
     src/simd/kernels_avx512.cpp
     src/simd/kernels_scalar.cpp
     src/simd/kernels_sse4.cpp
+    src/simd/triangle_kernels_avx2.cpp
     src/simd/triangle_kernels_avx512.cpp
     src/triangle_grid.cpp
 )

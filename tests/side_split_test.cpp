@@ -102,15 +102,12 @@ std::vector<std::uint32_t> ids_of(std::span<const Triangle> tris) {
     return ids;
 }
 
-// The AVX-512 triangle kernels against the baseline's, bit for bit: the placed triangles,
-// the count and both sides' bounds, for node sizes around the group of four and the chunk,
-// triangles in runs of one side (sorted, the fast path) and mixed (shuffled), and planes
-// that send everything to one side; large-triangle isolation; a run's bounds.
-TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
-    const TriangleKernels avx512 = simd::triangle_kernels_avx512();
-    if (!isa_supported(Isa::avx512) || avx512.place == kBaselineTriangleKernels.place) {
-        GTEST_SKIP() << "this CPU has no AVX-512 BW and BMI2";
-    }
+// An ISA's triangle kernels against the baseline's, bit for bit: the placed triangles, the
+// count and both sides' bounds, for node sizes around the AVX2 pair, the AVX-512 group of
+// four and the chunk, triangles in runs of one side (sorted, the fast path) and mixed
+// (shuffled), and planes that send everything to one side; large-triangle isolation; a
+// run's bounds.
+void expect_baselines_bits(const TriangleKernels& kernels) {
     for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3},
                                     std::size_t{4}, std::size_t{5}, std::size_t{7},
                                     std::size_t{13}, std::size_t{64}, std::size_t{333},
@@ -124,7 +121,7 @@ TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
         });
         const NodeBounds bounds = bounds_of(flat.triangles);
         for (const std::vector<Triangle>* tris : {&shuffled, &std::as_const(sorted)}) {
-            EXPECT_TRUE(same_bits(avx512.bounds(*tris), bounds_of(*tris))) << count;
+            EXPECT_TRUE(same_bits(kernels.bounds(*tris), bounds_of(*tris))) << count;
             // Isolation's scan, for the node's own LargeTest, for ones that pick many, and at
             // exactly one triangle's extent (not large) and half a step below it (large).
             const LargeTest own(bounds);
@@ -137,7 +134,7 @@ TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
                 const std::size_t max_right = std::max<std::size_t>(count / 4, 1);
                 const auto a = split_off_large(std::span(expected), is_large, max_right,
                                                kBaselineTriangleKernels);
-                const auto b = split_off_large(std::span(actual), is_large, max_right, avx512);
+                const auto b = split_off_large(std::span(actual), is_large, max_right, kernels);
                 ASSERT_EQ(a.has_value(), b.has_value()) << count << " triangles, half " << half;
                 if (a) {
                     EXPECT_EQ(a->left_count, b->left_count);
@@ -156,9 +153,9 @@ TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
                     std::vector<Triangle> expected(count), actual(count);
                     const SideSplit a =
                         split_by_plane(*tris, expected.data(), plane, kBaselineTriangleKernels);
-                    const SideSplit b = split_by_plane(*tris, actual.data(), plane, avx512);
+                    const SideSplit b = split_by_plane(*tris, actual.data(), plane, kernels);
                     EXPECT_EQ(a.left_count, b.left_count) << where;
-                    EXPECT_EQ(avx512.count_left(*tris, plane), a.left_count) << where;
+                    EXPECT_EQ(kernels.count_left(*tris, plane), a.left_count) << where;
                     EXPECT_EQ(std::memcmp(expected.data(), actual.data(),
                                           count * sizeof(Triangle)),
                               0)
@@ -169,6 +166,19 @@ TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
             }
         }
     }
+}
+
+TEST(SideSplit, Avx2KernelsGiveTheBaselinesBits) {
+    if (!isa_supported(Isa::avx2)) GTEST_SKIP() << "this CPU has no AVX2";
+    expect_baselines_bits(simd::triangle_kernels_avx2());
+}
+
+TEST(SideSplit, Avx512KernelsGiveTheBaselinesBits) {
+    const TriangleKernels avx512 = simd::triangle_kernels_avx512();
+    if (!isa_supported(Isa::avx512) || avx512.place == simd::triangle_kernels_avx2().place) {
+        GTEST_SKIP() << "this CPU has no AVX-512 BW and BMI2";
+    }
+    expect_baselines_bits(avx512);
 }
 
 TEST(SideSplit, SplitsOffTheLargeTrianglesInPlaceForAnyThreadCount) {

@@ -6,8 +6,8 @@
 // (split_in_chunks). split_off_in_place_by moves a few triangles (a node's large ones) to
 // the end of the node and writes nothing else. Bounds are exact in any order, so every result
 // is that of one pass for any thread count. The tracer runs these passes through
-// TriangleKernels, the baseline's below or its ISA's (simd/triangle_kernels_avx512.cpp),
-// which give the same bits.
+// TriangleKernels, the baseline's below or its ISA's (simd/triangle_kernels_avx2.cpp and
+// _avx512.cpp), which give the same bits.
 
 #include <immintrin.h>
 
@@ -253,9 +253,10 @@ SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Plac
 }
 
 /// The passes over a run of a node's triangles, per ISA; every ISA's give the same bits
-/// (simd/triangle_kernels_avx512.cpp). For a plane: how many go left, and placing them as
-/// split_in_chunks's `place` does. For large-triangle isolation: scan_right by a LargeTest,
-/// with the indices offset by `first` (the run's place in its node). And the bounds of a run.
+/// (simd/triangle_kernels_avx2.cpp, _avx512.cpp). For a plane: how many go left, and placing
+/// them as split_in_chunks's `place` does. For large-triangle isolation: scan_right by a
+/// LargeTest, with the indices offset by `first` (the run's place in its node). And the
+/// bounds of a run.
 struct TriangleKernels {
     std::size_t (*count_left)(std::span<const Triangle> tris, const SplitPlane& plane);
     SideSplit (*place)(std::span<const Triangle> tris, const SplitPlane& plane, Triangle* out,

@@ -156,7 +156,9 @@ Kernels kernels_sse4();
 Kernels kernels_avx2();
 Kernels kernels_avx512();
 /// The AVX-512 triangle kernels where the CPU also has AVX-512 BW and BMI2, else the
-/// baseline's.
+/// AVX2 ones.
 TriangleKernels triangle_kernels_avx512();
+/// The AVX2 triangle kernels (call only where the CPU has AVX2).
+TriangleKernels triangle_kernels_avx2();
 
 }  // namespace glint::simd

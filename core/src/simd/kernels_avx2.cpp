@@ -22,7 +22,8 @@ Kernels kernels_avx2() {
             .split_place = split_place_with<VFloat8>,
             .leaf = intersect_leaf_with<VFloat8>,
             .load_rays = load_rays_with<VFloat8>,
-            .finish_hits = finish_hits_with<VFloat8>};
+            .finish_hits = finish_hits_with<VFloat8>,
+            .triangles = triangle_kernels_avx2()};
 }
 
 }  // namespace glint::simd

@@ -256,7 +256,7 @@ NodeBounds bounds_avx512(std::span<const Triangle> tris) {
 TriangleKernels triangle_kernels_avx512() {
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("avx512bw") || !__builtin_cpu_supports("bmi2")) {
-        return kBaselineTriangleKernels;  // the same results, one triangle at a time
+        return triangle_kernels_avx2();  // the same results, two triangles at a time
     }
     return {count_left_of_plane_avx512, place_by_plane_avx512, scan_large_avx512, bounds_avx512};
 }
