@@ -50,7 +50,8 @@ bool same_bits(const NodeBounds& a, const NodeBounds& b) {
 }
 
 TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
-    // Sizes below, at and above one chunk, with a partial last chunk.
+    // Sizes below, at and above one chunk, with a partial last chunk; in chunks, for any
+    // thread count, and in one pass.
     for (std::size_t count :
          {std::size_t{100}, kParallelTriangleChunk, 3 * kParallelTriangleChunk + 777}) {
         const FlatScene flat =
@@ -71,13 +72,16 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
         for (auto it = right.rbegin(); it != right.rend(); ++it) expected_ids.push_back(it->id);
 
         SideSplit first{};
-        for (int threads : {1, 2, 5}) {
-            const std::string where =
-                std::to_string(count) + " triangles, " + std::to_string(threads) + " threads";
+        for (const auto& [threads, in_parallel] :
+             {std::pair{1, true}, {2, true}, {5, true}, {1, false}, {2, false}}) {
+            const std::string where = std::to_string(count) + " triangles, " +
+                                      std::to_string(threads) + " threads" +
+                                      (in_parallel ? ", chunks in parallel" : ", one pass");
             std::vector<Triangle> out(tris.size());
             SideSplit split{};
             tbb::task_arena(threads).execute([&] {
-                split = split_by_plane(tris, out.data(), plane, kBaselineTriangleKernels);
+                split = split_by_plane(tris, out.data(), plane, kBaselineTriangleKernels,
+                                       in_parallel);
             });
             EXPECT_EQ(split.left_count, left.size()) << where;
             std::vector<std::uint32_t> ids;
@@ -85,7 +89,7 @@ TEST(SideSplit, PlacesBothSidesWithTheirBoundsForAnyThreadCount) {
             EXPECT_EQ(ids, expected_ids) << where;
             expect_equal(split.left, bounds_of(left), where + ", left");
             expect_equal(split.right, bounds_of(right), where + ", right");
-            if (threads == 1) {
+            if (threads == 1 && in_parallel) {
                 first = split;
             } else {
                 EXPECT_TRUE(same_bits(split.left, first.left) &&

@@ -187,11 +187,11 @@ public:
           starts_(starts),
           isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
           keys_(keys),
-          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles,
+                    chunked_split_depth()),
           pool_(buffers.scratch),
           one_thread_(task_threads() == 1),
-          chunked_split_depth_(static_cast<std::size_t>(
-              std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)))) {}
+          chunked_split_depth_(chunked_split_depth()) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
@@ -319,6 +319,13 @@ public:
     }
 
 private:
+    /// Splits above this depth may run in parallel chunks: 2^depth tasks then have fewer
+    /// subtrees than threads, and the others would wait for them.
+    static std::size_t chunked_split_depth() {
+        return static_cast<std::size_t>(
+            std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)));
+    }
+
     /// The split kernel's result, with the near rays copied to `near_out`, in two passes
     /// over chunks of kSplitChunk rays, each in parallel (kernels.h): the first finds each
     /// chunk's sides and counts, from which the second places each chunk's rays where the

@@ -44,12 +44,18 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 /// [begin, end) of one of them (`array`, 0 or 1); a split that moves them writes its
 /// children's into the same range of the other array, which is free there, so that nothing
 /// is copied back; a split in place leaves them where they are. The recursion owns the
-/// arrays, and concurrent tasks split disjoint ranges.
+/// arrays, and concurrent tasks split disjoint ranges. Midpoint splits above
+/// `chunked_depth` place large nodes in parallel chunks (split_in_chunks); below it every
+/// thread has a subtree of its own, and one pass places a node.
 class TriangleSplitter {
 public:
     TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
-                     const DacrtOptions& options, const TriangleKernels& kernels)
-        : arrays_{&first, &second}, options_(options), kernels_(kernels) {}
+                     const DacrtOptions& options, const TriangleKernels& kernels,
+                     std::size_t chunked_depth)
+        : arrays_{&first, &second},
+          options_(options),
+          kernels_(kernels),
+          chunked_depth_(chunked_depth) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
@@ -77,7 +83,8 @@ public:
             return split_at(tri_begin, mid, tri_end, array, axis);
         }
         if (options_.split == DacrtSplit::midpoint && extent > 0) {
-            return split_midpoint(tri_begin, tri_end, array, bounds, isolate);
+            return split_midpoint(tri_begin, tri_end, array, bounds, isolate,
+                                  depth < chunked_depth_);
         }
         if (options_.split == DacrtSplit::binned_sah && extent > 0) {
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
@@ -119,14 +126,15 @@ private:
     // One pass places the triangles by the midpoint of the centroids' longest axis and finds
     // both sides' bounds (after splitting off the large triangles, where there may be some).
     Split split_midpoint(std::size_t tri_begin, std::size_t tri_end, int array,
-                         const NodeBounds& bounds, bool isolate) {
+                         const NodeBounds& bounds, bool isolate, bool in_chunks) {
         if (isolate && may_hold_large(bounds)) {
             if (auto split = split_large(tri_begin, tri_end, array, bounds)) return *split;
         }
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const SplitPlane plane = SplitPlane::midpoint(bounds.centroids);
         const SideSplit sides =
-            split_by_plane(tris, range(1 - array, tri_begin, tri_end).data(), plane, kernels_);
+            split_by_plane(tris, range(1 - array, tri_begin, tri_end).data(), plane, kernels_,
+                           in_chunks);
         if (sides.left_count == 0 || sides.left_count == tris.size()) {
             // The centroids are too close for the midpoint to fall between them (a float
             // apart): halve by index instead.
@@ -229,6 +237,7 @@ private:
     std::vector<Triangle>* arrays_[2];
     const DacrtOptions& options_;
     TriangleKernels kernels_;
+    std::size_t chunked_depth_;
 };
 
 }  // namespace glint

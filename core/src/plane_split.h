@@ -216,15 +216,19 @@ SideSplit place_with_bounds(std::span<const Triangle> tris, std::size_t begin, s
 }
 
 /// Writes `tris` to `out` (as many), the left ones from out[0] up and the others from the
-/// end down, each side in its order (place_sides), and finds both sides' bounds. A node of
-/// several chunks counts each chunk's left ones first, so that every chunk knows where its
-/// triangles go, then places the chunks in parallel. count_left(begin, end) counts the left
-/// ones of tris[begin, end); place(begin, end, left, right) places them from out[left] up
-/// and out[right - 1] down and returns their SideSplit.
+/// end down, each side in its order (place_sides), and finds both sides' bounds. With
+/// `in_parallel`, a node of several chunks counts each chunk's left ones first, so that every
+/// chunk knows where its triangles go, then places the chunks in parallel; else one pass
+/// places the node, which writes the same (the chunks' left ones follow each other from the
+/// front, their right ones from the end) without the count's read of every triangle: a split
+/// whose task has no idle thread to share it with gains nothing from chunks.
+/// count_left(begin, end) counts the left ones of tris[begin, end); place(begin, end, left,
+/// right) places them from out[left] up and out[right - 1] down and returns their SideSplit.
 template <typename CountLeft, typename Place>
-SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Place& place) {
+SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Place& place,
+                          bool in_parallel) {
     const std::size_t chunks = triangle_chunks(n);
-    if (chunks <= 1) return place(0, n, 0, n);
+    if (chunks <= 1 || !in_parallel) return place(0, n, 0, n);
 
     std::vector<std::size_t> left_before(chunks + 1, 0);
     parallel_for_index(
@@ -288,7 +292,8 @@ inline constexpr TriangleKernels kBaselineTriangleKernels{count_left_of_plane, p
 
 /// Writes `tris` to `out` (as many) by split_in_chunks, with a plane's kernels.
 inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
-                                const SplitPlane& plane, const TriangleKernels& kernels) {
+                                const SplitPlane& plane, const TriangleKernels& kernels,
+                                bool in_parallel = true) {
     return split_in_chunks(
         tris.size(),
         [&](std::size_t begin, std::size_t end) {
@@ -296,7 +301,8 @@ inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
         },
         [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
             return kernels.place(tris.subspan(begin, end - begin), plane, out, left, right);
-        });
+        },
+        in_parallel);
 }
 
 /// split_off_in_place_by a LargeTest, with the kernels' scan.
