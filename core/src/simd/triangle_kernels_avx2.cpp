@@ -6,8 +6,8 @@
 //  - unsigned 16-bit compares: centroid2 (at most 2 kSteps = 65534) is compared with its
 //    top bit flipped, as a signed number; an extent (at most kSteps) fits a signed one;
 //  - masks per lane: a compare's bytes give each triangle's bit (movemask), and a side
-//    adds one triangle of a pair by blending the other's lanes to the identity (all ones for
-//    a minimum, zero for a maximum);
+//    adds one triangle of a pair by setting the other's lanes to the identity (all ones for
+//    a minimum, zero for a maximum) with an or or an and;
 //  - compressing stores: a pair whose triangles go to different sides stores each 128-bit
 //    half on its own.
 // Neither pext (microcoded on AMD's Zen 1 and 2) nor gathers are used.
