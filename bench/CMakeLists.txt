@@ -5,12 +5,13 @@ find_package(embree 3 QUIET)
 add_executable(glint_bench
     bench_main.cpp
     bench_scenes.cpp
+    filter_case.cpp
     leaf_case.cpp
     machine_ceiling.cpp
     machine_context.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
-# The leaf-kernel cases measure the private SIMD kernels directly.
+# The filter and leaf cases measure the private SIMD kernels directly.
 target_include_directories(glint_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 if(embree_FOUND)
     target_sources(glint_bench PRIVATE embree_peer.cpp)

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cstring>
 #include <memory>
 #include <thread>
@@ -21,6 +22,7 @@
 #if GLINT_HAVE_EMBREE
 #include "embree_peer.h"
 #endif
+#include "filter_case.h"
 #include "leaf_case.h"
 #include "machine_ceiling.h"
 #include "machine_context.h"
@@ -314,11 +316,43 @@ void BM_LeafKernel(benchmark::State& state, Isa isa) {
                            benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The split kernel alone, on rays in cache. The timer covers the kernel only, not the copy
+// that gives each call the same input. The rays each side keeps must be the scalar path's.
+void BM_FilterKernel(benchmark::State& state, Isa isa) {
+    if (!isa_supported(isa)) {
+        state.SkipWithError("this CPU does not support the ISA");
+        return;
+    }
+    FilterCase filter;
+    const simd::SplitKernel kernel = simd::kernels(isa).split;
+    const simd::SplitResult expected = filter.run(simd::kernels(Isa::scalar).split);
+    simd::SplitResult found{};
+    for (auto _ : state) {
+        filter.reset();
+        const auto start = std::chrono::steady_clock::now();
+        found = filter.run(kernel);
+        const auto stop = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(found);
+        state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
+    }
+    if (found.near.count != expected.near.count || found.far.count != expected.far.count) {
+        state.SkipWithError("the kernel keeps other rays than the scalar path");
+    }
+    state.counters["near"] = static_cast<double>(expected.near.count);
+    state.counters["far"] = static_cast<double>(expected.far.count);
+    state.counters["box_tests_per_s"] =
+        benchmark::Counter(static_cast<double>(2 * FilterCase::kRays),
+                           benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void register_all() {
     for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
         const std::string isa_name(to_string(isa));
         benchmark::RegisterBenchmark(("leaf/" + isa_name).c_str(), BM_LeafKernel, isa)
             ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(("filter/" + isa_name).c_str(), BM_FilterKernel, isa)
+            ->Unit(benchmark::kMicrosecond)
+            ->UseManualTime();
         benchmark::RegisterBenchmark(("dacrt-isa/dragon-room:4/reflect/" + isa_name).c_str(),
                                      BM_DacrtIsa, std::string("dragon-room:4"), RayKind::reflect, isa)
             ->Unit(benchmark::kMillisecond)
