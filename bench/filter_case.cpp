@@ -10,26 +10,20 @@
 #include "bench_scenes.h"
 #include "glint/ray.h"
 #include "glint/ray_box.h"
+#include "triangle_bins.h"
 
 namespace glint::bench {
 namespace {
 
-/// The grid box of triangles [first, last), in the grid steps their records count in.
-Aabb grid_box(const Triangle* first, const Triangle* last) {
-    Aabb box;
-    for (const Triangle* t = first; t != last; ++t) box.extend(t->grid_box());
-    return box;
-}
-
 /// The world box of triangles [first, last), as the tracer's nodes have it.
 Aabb world_box(const FlatScene& flat, const Triangle* first, const Triangle* last) {
-    return flat.grid.world_box(grid_box(first, last));
+    return flat.grid.world_box(bounds_of({first, last}).box);
 }
 
-/// The children's boxes of the thesis's split of triangles [first, last): the median
-/// centroid on the longest axis of their box.
+/// The children's boxes of the tracer's median split of triangles [first, last): the median
+/// centroid on the longest axis of their centroids' box.
 std::pair<Aabb, Aabb> split_boxes(const FlatScene& flat, Triangle* first, Triangle* last) {
-    const int axis = grid_box(first, last).longest_axis();
+    const int axis = bounds_of({first, last}).centroids.longest_axis();
     Triangle* const mid = first + (last - first) / 2;
     std::nth_element(first, mid, last, [axis](const Triangle& a, const Triangle& b) {
         return a.centroid2(axis) < b.centroid2(axis);
