@@ -298,22 +298,24 @@ void register_embree(const char* scene, RayKind kind, int cores) {
 }
 #endif
 
-// The leaf kernel alone, per ISA (leaf_case.h): all pairs of one leaf.
-void BM_LeafKernel(benchmark::State& state, Isa isa) {
+// A leaf kernel alone, per ISA (leaf_case.h): all pairs of one leaf of `rays` x
+// `triangles`, with the rays in the lanes or, `triangle_lanes`, the triangles.
+void BM_LeafKernel(benchmark::State& state, Isa isa, std::size_t rays, std::size_t triangles,
+                   bool triangle_lanes) {
     if (!isa_supported(isa)) {
         state.SkipWithError("this CPU does not support the ISA");
         return;
     }
-    const LeafCase leaf;
+    const LeafCase leaf(rays, triangles);
     std::vector<float> best_t, best_prim;
-    const simd::LeafKernel kernel = simd::kernels(isa).leaf;
+    const simd::Kernels kernels = simd::kernels(isa);
+    const simd::LeafKernel kernel = triangle_lanes ? kernels.leaf_triangle_lanes : kernels.leaf;
     for (auto _ : state) {
         leaf.run(kernel, best_t, best_prim);
         benchmark::DoNotOptimize(best_prim.data());
     }
-    state.counters["pairs_per_s"] =
-        benchmark::Counter(static_cast<double>(LeafCase::kTriangles * LeafCase::kRays),
-                           benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["pairs_per_s"] = benchmark::Counter(
+        static_cast<double>(leaf.pairs()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // The split kernel alone, on rays in cache. The timer covers the kernel only, not the copy
@@ -348,8 +350,18 @@ void BM_FilterKernel(benchmark::State& state, Isa isa) {
 void register_all() {
     for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
         const std::string isa_name(to_string(isa));
-        benchmark::RegisterBenchmark(("leaf/" + isa_name).c_str(), BM_LeafKernel, isa)
+        benchmark::RegisterBenchmark(("leaf/" + isa_name).c_str(), BM_LeafKernel, isa, 4096, 64,
+                                     false)
             ->Unit(benchmark::kMicrosecond);
+        // A leaf by cost as the full dragon's reflection rays have them with AVX2: a dozen
+        // rays, hundreds of triangles (docs/tracer.md, "Leaves by cost").
+        for (const bool triangle_lanes : {false, true}) {
+            const std::string name = "leaf-few-rays/" + isa_name +
+                                     (triangle_lanes ? "/triangles-in-lanes" : "/rays-in-lanes");
+            benchmark::RegisterBenchmark(name.c_str(), BM_LeafKernel, isa, 12, 768,
+                                         triangle_lanes)
+                ->Unit(benchmark::kMicrosecond);
+        }
         benchmark::RegisterBenchmark(("filter/" + isa_name).c_str(), BM_FilterKernel, isa)
             ->Unit(benchmark::kMicrosecond)
             ->UseManualTime();

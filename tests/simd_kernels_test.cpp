@@ -1,5 +1,6 @@
 // Every ISA's kernels against the scalar statements they implement, bit for bit:
-//  - the leaf against intersect_moller_trumbore over every pair, for every number of rays
+//  - the leaf, with the rays in the lanes and with the triangles in the lanes, against
+//    intersect_moller_trumbore over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit; both with
 //    every ray's own tnear read by its id, and with one tnear for all; and on a grid of
@@ -12,9 +13,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <numeric>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
@@ -111,6 +115,14 @@ void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& f
     expect_leaf_matches_scalar_test(kernel, flat, rays, rng, where);
 }
 
+// Both orientations of an ISA's leaf kernel, with the name a failure reports.
+std::array<std::pair<std::string, simd::LeafKernel>, 2> leaf_kernels(Isa isa) {
+    const simd::Kernels kernels = simd::kernels(isa);
+    const std::string name(to_string(isa));
+    return {{{name + ", rays in the lanes", kernels.leaf},
+             {name + ", triangles in the lanes", kernels.leaf_triangle_lanes}}};
+}
+
 TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
     std::mt19937 rng(77);
     // Up to 40 triangles, and across the leaf's batches of simd::kLeafBatch.
@@ -132,12 +144,14 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
             if (count > 2) flat.intersect[1] = flat.intersect[0];
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
                 for (const bool one_start : {false, true}) {
-                    const std::string where = std::string(to_string(isa)) + ", " +
-                                              std::to_string(count) + " triangles" +
-                                              (one_start ? ", one start" : ", own starts");
-                    expect_leaf_matches_scalar_test(simd::kernels(isa).leaf, flat, ray_count,
-                                                    one_start, rng, where);
-                    if (::testing::Test::HasFatalFailure()) return;
+                    for (const auto& [name, kernel] : leaf_kernels(isa)) {
+                        const std::string where = name + ", " + std::to_string(count) +
+                                                  " triangles" +
+                                                  (one_start ? ", one start" : ", own starts");
+                        expect_leaf_matches_scalar_test(kernel, flat, ray_count, one_start, rng,
+                                                        where);
+                        if (::testing::Test::HasFatalFailure()) return;
+                    }
                 }
             }
         }
@@ -183,9 +197,10 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTestOnExactEdgeCases) {
     for (Isa isa : kIsas) {
         if (!isa_supported(isa)) continue;
         ++isas_tested;
-        expect_leaf_matches_scalar_test(simd::kernels(isa).leaf, flat, rays, rng,
-                                        std::string(to_string(isa)));
-        if (::testing::Test::HasFatalFailure()) return;
+        for (const auto& [name, kernel] : leaf_kernels(isa)) {
+            expect_leaf_matches_scalar_test(kernel, flat, rays, rng, name);
+            if (::testing::Test::HasFatalFailure()) return;
+        }
     }
     EXPECT_GE(isas_tested, 2);
 }

@@ -370,6 +370,16 @@ private:
                    options_.leaf_cost_ratio * isa_lanes_ * isa_lanes_ * log2_triangles;
     }
 
+    /// Whether a leaf of this many rays and triangles wastes fewer lanes with its triangles
+    /// in the lanes than with its rays there: ray blocks x triangles against rays x
+    /// triangle blocks, plus a block's worth a ray for the reduction of its lanes. Leaves by
+    /// cost have few rays for many triangles (on the full dragon's reflection rays, with
+    /// AVX2, the better orientation of each leaf tests 12% fewer blocks).
+    bool triangles_in_lanes(std::size_t rays, std::size_t triangles) const {
+        const std::size_t w = isa_lanes_;
+        return rays * ((triangles + w - 1) / w + 1) < (rays + w - 1) / w * triangles;
+    }
+
     /// Lowers each record's tfar to the t of its ray's key: the closest hit found so far by
     /// any task.
     void lower_tfar_to_keys(simd::RayStream rays) const {
@@ -390,7 +400,10 @@ private:
         float* const tfar = rays.fields[simd::tfar];
         std::copy_n(tfar, rays.size, best.t);
         std::fill_n(best.prim, rays.size, std::bit_cast<float>(kMissPrim));
-        kernels_.leaf(rays, starts_, triangles, scene_.intersect.data(), best);
+        const simd::LeafKernel kernel = triangles_in_lanes(rays.size, triangles.size())
+                                            ? kernels_.leaf_triangle_lanes
+                                            : kernels_.leaf;
+        kernel(rays, starts_, triangles, scene_.intersect.data(), best);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;

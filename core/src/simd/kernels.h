@@ -99,8 +99,10 @@ struct LeafBest {
 /// Tests every ray of `rays`, which start where `starts` says, against every triangle of
 /// `triangles` (their data read from `by_id` by triangle id) and lowers each ray's best
 /// (t, prim) under the tie rule of ray.h, with exactly the arithmetic of
-/// intersect_moller_trumbore. The rays sit in the lanes; each triangle is broadcast, so
-/// nothing is transposed.
+/// intersect_moller_trumbore. Kernels::leaf puts the rays in the lanes and broadcasts each
+/// triangle; Kernels::leaf_triangle_lanes puts the triangles in the lanes and broadcasts each
+/// ray, which wastes fewer lanes where rays are few and triangles many. The results are the
+/// same, bit for bit.
 using LeafKernel = void (*)(const RayStream& rays, RayStarts starts,
                             std::span<const Triangle> triangles, const IntersectTriangle* by_id,
                             LeafBest best);
@@ -142,6 +144,7 @@ struct Kernels {
     SplitSidesKernel split_sides;
     SplitPlaceKernel split_place;
     LeafKernel leaf;
+    LeafKernel leaf_triangle_lanes;
     LoadRaysKernel load_rays;
     FinishHitsKernel finish_hits;
     /// The splits' passes over a node's triangles (plane_split.h).

@@ -21,6 +21,7 @@ Kernels kernels_avx2() {
             .split_sides = split_sides_with<VFloat8>,
             .split_place = split_place_with<VFloat8>,
             .leaf = intersect_leaf_with<VFloat8>,
+            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat8>,
             .load_rays = load_rays_with<VFloat8>,
             .finish_hits = finish_hits_with<VFloat8>,
             .triangles = triangle_kernels_avx2()};

@@ -26,6 +26,7 @@ Kernels kernels_avx512() {
             .split_sides = split_sides_with<VFloat16>,
             .split_place = split_place_with<VFloat16>,
             .leaf = intersect_leaf_with<VFloat16>,
+            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat16>,
             .load_rays = load_rays_with<VFloat16>,
             .finish_hits = finish_hits_with<VFloat16>,
             .triangles = triangle_kernels_avx512()};

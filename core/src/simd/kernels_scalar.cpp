@@ -12,6 +12,7 @@ Kernels kernels_scalar() {
             .split_sides = split_sides_with<VFloat1>,
             .split_place = split_place_with<VFloat1>,
             .leaf = intersect_leaf_with<VFloat1>,
+            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat1>,
             .load_rays = load_rays_with<VFloat1>,
             .finish_hits = finish_hits_with<VFloat1>};
 }

@@ -21,6 +21,7 @@ Kernels kernels_sse4() {
             .split_sides = split_sides_with<VFloat4>,
             .split_place = split_place_with<VFloat4>,
             .leaf = intersect_leaf_with<VFloat4>,
+            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat4>,
             .load_rays = load_rays_with<VFloat4>,
             .finish_hits = finish_hits_with<VFloat4>};
 }
