@@ -299,7 +299,8 @@ void register_embree(const char* scene, RayKind kind, int cores) {
 #endif
 
 // A leaf kernel alone, per ISA (leaf_case.h): all pairs of one leaf of `rays` x
-// `triangles`, with the rays in the lanes or, `triangle_lanes`, the triangles.
+// `triangles`, with the rays in the lanes or, `triangle_lanes`, the triangles. Its closest
+// hits must be the scalar kernel's, bit for bit.
 void BM_LeafKernel(benchmark::State& state, Isa isa, std::size_t rays, std::size_t triangles,
                    bool triangle_lanes) {
     if (!isa_supported(isa)) {
@@ -307,12 +308,19 @@ void BM_LeafKernel(benchmark::State& state, Isa isa, std::size_t rays, std::size
         return;
     }
     const LeafCase leaf(rays, triangles);
-    std::vector<float> best_t, best_prim;
+    std::vector<float> best_t, best_prim, expected_t, expected_prim;
     const simd::Kernels kernels = simd::kernels(isa);
     const simd::LeafKernel kernel = triangle_lanes ? kernels.leaf_triangle_lanes : kernels.leaf;
     for (auto _ : state) {
         leaf.run(kernel, best_t, best_prim);
         benchmark::DoNotOptimize(best_prim.data());
+    }
+    leaf.run(simd::kernels(Isa::scalar).leaf, expected_t, expected_prim);
+    const auto same_bits = [rays](const std::vector<float>& a, const std::vector<float>& b) {
+        return std::memcmp(a.data(), b.data(), rays * sizeof(float)) == 0;
+    };
+    if (!same_bits(best_t, expected_t) || !same_bits(best_prim, expected_prim)) {
+        state.SkipWithError("the kernel finds other hits than the scalar kernel");
     }
     state.counters["pairs_per_s"] = benchmark::Counter(
         static_cast<double>(leaf.pairs()), benchmark::Counter::kIsIterationInvariantRate);
