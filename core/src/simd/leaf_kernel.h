@@ -77,9 +77,10 @@ V own_tnear(const RayStream& rays, std::size_t base, unsigned valid, const Ray* 
 /// against a triangle whose field f is tri(f) (a broadcast where one triangle fills the
 /// lanes, W triangles' values where they are in the lanes; read only where needed). Where a
 /// lane's pair hits, and is closer than (best_t, best_prim) by the tie rule, it lowers them.
-/// `valid`: the lanes that hold pairs; the others may compute anything but are never the
-/// only reason t is computed. Returns whether t was computed (some valid lane passed the
-/// edge tests).
+/// `valid`: the lanes that hold pairs. Only they decide whether t is computed, but the
+/// others are not masked out of the update: the caller makes them harmless (the rays' leaf
+/// stores them into the slack of `best`; the triangles' leaf gives them zero triangles,
+/// which fail the edge tests). Returns whether t was computed.
 template <typename V, typename TriangleField>
 inline bool test_pair_block(const V (&o)[3], const V (&d)[3], V near, TriangleField tri,
                             unsigned valid, V& best_t, V& best_prim) {
@@ -141,22 +142,38 @@ void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle
     }
 }
 
-template <typename V>
-void intersect_leaf_with(const RayStream& rays, RayStarts starts,
-                         std::span<const Triangle> triangles, const IntersectTriangle* by_id,
-                         LeafBest best) {
-    LeafTriangle batch[kLeafBatch];
+/// The leaf's triangles a batch of kLeafBatch at a time: store(k, fields) puts the fields of
+/// the batch's k-th triangle (leaf_fields) into the batch, then test(first, count) tests the
+/// batch of triangles[first, first + count). The copy prefetches kLeafPrefetchAhead
+/// triangles ahead.
+template <typename Store, typename Test>
+void for_each_leaf_batch(std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                         Store store, Test test) {
     for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
         const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
         for (std::size_t k = first; k < first + count; ++k) {
             if (k + kLeafPrefetchAhead < triangles.size()) {
                 prefetch_for_leaf(by_id[triangles[k + kLeafPrefetchAhead].id]);
             }
-            const auto fields = leaf_fields(by_id[triangles[k].id], triangles[k].id);
-            std::copy_n(fields.begin(), LeafField::id, batch[k - first].field);
+            store(k - first, leaf_fields(by_id[triangles[k].id], triangles[k].id));
         }
-        intersect_batch<V>(rays, starts, batch, triangles.subspan(first, count), best);
+        test(first, count);
     }
+}
+
+template <typename V>
+void intersect_leaf_with(const RayStream& rays, RayStarts starts,
+                         std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                         LeafBest best) {
+    LeafTriangle batch[kLeafBatch];
+    for_each_leaf_batch(
+        triangles, by_id,
+        [&](std::size_t k, const auto& fields) {
+            std::copy_n(fields.begin(), LeafField::id, batch[k].field);
+        },
+        [&](std::size_t first, std::size_t count) {
+            intersect_batch<V>(rays, starts, batch, triangles.subspan(first, count), best);
+        });
 }
 
 /// One ray at a time, broadcast, against W triangles of the batch at a time, with
@@ -208,21 +225,18 @@ void intersect_leaf_triangle_lanes_with(const RayStream& rays, RayStarts starts,
                                         const IntersectTriangle* by_id, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     LeafTriangleLanes batch;
-    for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
-        const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
-        for (std::size_t k = first; k < first + count; ++k) {
-            if (k + kLeafPrefetchAhead < triangles.size()) {
-                prefetch_for_leaf(by_id[triangles[k + kLeafPrefetchAhead].id]);
+    for_each_leaf_batch(
+        triangles, by_id,
+        [&](std::size_t k, const auto& fields) {
+            for (int f = 0; f < LeafField::kCount; ++f) batch.field[f][k] = fields[f];
+        },
+        [&](std::size_t, std::size_t count) {
+            const std::size_t padded = (count + W - 1) / W * W;
+            for (int f = 0; f < LeafField::kCount; ++f) {
+                std::fill(batch.field[f] + count, batch.field[f] + padded, 0.0f);
             }
-            const auto fields = leaf_fields(by_id[triangles[k].id], triangles[k].id);
-            for (int f = 0; f < LeafField::kCount; ++f) batch.field[f][k - first] = fields[f];
-        }
-        const std::size_t padded = (count + W - 1) / W * W;
-        for (int f = 0; f < LeafField::kCount; ++f) {
-            std::fill(batch.field[f] + count, batch.field[f] + padded, 0.0f);
-        }
-        intersect_batch_triangle_lanes<V>(rays, starts, batch, count, best);
-    }
+            intersect_batch_triangle_lanes<V>(rays, starts, batch, count, best);
+        });
 }
 
 }  // namespace glint::simd
