@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "glint/dacrt.h"
+#include "glint/moller_trumbore.h"
 #include "glint/oracle.h"
 #include "test_support.h"
 
@@ -133,6 +134,52 @@ TEST(Intersect, InvalidRaysMiss) {
         EXPECT_FALSE(ray_is_traceable(r));
         EXPECT_FALSE(trace_both(flat, r).is_hit());
     }
+}
+
+// A triangle 1-2 float ulps across, 10^5 from the origin, and a ray from near the origin:
+// Moeller-Trumbore's arithmetic passes it with t = 1, whose point o + t d lies about 1.7
+// away from the triangle. Such a t names no point of the triangle, so it is no hit.
+std::array<Vec3, 3> tiny_far_triangle() {
+    return {Vec3{0x1.86a0cap+16f, -0x1.869eap+15f, 0x1.86a212p+14f},
+            Vec3{0x1.86a0ccp+16f, -0x1.869eap+15f, 0x1.86a214p+14f},
+            Vec3{0x1.86a0ccp+16f, -0x1.869ea2p+15f, 0x1.86a214p+14f}};
+}
+Ray ray_past_tiny_far_triangle() {
+    Ray r;
+    r.origin = {-0x1.61c85p-1f, 0x1.1c3068p+0f, 0x1.21edp-6f};
+    r.direction = {0x1.869fc8p+16f, -0x1.86a026p+15f, 0x1.86a04ep+14f};
+    return r;
+}
+
+TEST(Intersect, AHitMustNameAPointNearItsTriangle) {
+    const auto v = tiny_far_triangle();
+    const IntersectTriangle tri = make_intersect_triangle(v[0], v[1], v[2]);
+    const Ray r = ray_past_tiny_far_triangle();
+    Hit candidate;
+    ASSERT_TRUE(moller_trumbore_candidate(r.origin, r.direction, 0, tri, 0, candidate))
+        << "the case needs arithmetic that passes the edge tests";
+    EXPECT_FALSE(hit_point_near_triangle(r.origin, r.direction, candidate.t, tri));
+    Hit best;
+    EXPECT_FALSE(intersect_moller_trumbore(r.origin, r.direction, 0, tri, 0, best));
+    EXPECT_FALSE(trace_both(make_flat({v}), r).is_hit());
+}
+
+TEST(Intersect, HitPointSlackIsRelativeToTheMagnitudes) {
+    // The unit triangle at z = 2, 1000 along x: the slack is 2^-17 x (1001 + 1000).
+    const IntersectTriangle tri =
+        make_intersect_triangle({1000, 0, 2}, {1001, 0, 2}, {1000, 1, 2});
+    const Vec3 origin{1000, 0, 0}, direction{0, 0, 1};
+    const float slack = (1001.0f + 1000.0f) * kHitPointSlackRelative;
+    EXPECT_TRUE(hit_point_near_triangle(origin, direction, 2, tri));
+    EXPECT_TRUE(hit_point_near_triangle(origin, direction, 2 + slack * 0.5f, tri));
+    EXPECT_FALSE(hit_point_near_triangle(origin, direction, 2 + slack * 2, tri));
+    EXPECT_FALSE(hit_point_near_triangle(origin, direction, 2 - slack * 2, tri));
+    // An ordinary hit keeps its t.
+    const Hit h = trace_both(make_flat({std::array<Vec3, 3>{Vec3{1000, 0, 2}, Vec3{1001, 0, 2},
+                                                            Vec3{1000, 1, 2}}}),
+                             ray_along_z({1000.25f, 0.5f, 0}));
+    EXPECT_EQ(h.prim, 0u);
+    EXPECT_EQ(h.t, 2.0f);
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 //    every width and a chunk that does not start at ray 0; the records before the chunk
 //    stay as they were;
 //  - finish_hits against intersect_moller_trumbore over every triangle (the oracle's
-//    answer, from its key), misses included.
+//    answer, from its key), misses included, and its report of a winner whose point is far
+//    from its triangle.
 
 #include <gtest/gtest.h>
 
@@ -139,7 +140,11 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
                 }
                 std::vector<Hit> hits(end, Hit{7, 7.0f, 7.0f, 7.0f});
 
-                finish_hits(rays, begin, end, keys.data(), flat.intersect.data(), hits.data());
+                std::vector<std::uint32_t> redo(end - begin);
+                EXPECT_EQ(finish_hits(rays, begin, end, keys.data(), flat.intersect.data(),
+                                      hits.data(), redo.data()),
+                          0u)
+                    << "every winner is a hit of the whole test";
 
                 const std::string where = std::string(to_string(isa)) + ", rays [" +
                                           std::to_string(begin) + ", " + std::to_string(end) + ")";
@@ -153,6 +158,47 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
             }
         }
         EXPECT_GT(hit_count, ray_count / 3) << to_string(isa) << ": too few rays hit to test";
+    }
+    EXPECT_GE(isas_tested, 2);
+}
+
+TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
+    // The tiny triangle far from the origin of intersect_test.cpp: the leaves' arithmetic
+    // passes it, with a point about 1.7 away, so the trace must test that ray again.
+    const FlatScene flat = testing::make_flat(
+        {{Vec3{0x1.86a0cap+16f, -0x1.869eap+15f, 0x1.86a212p+14f},
+          Vec3{0x1.86a0ccp+16f, -0x1.869eap+15f, 0x1.86a214p+14f},
+          Vec3{0x1.86a0ccp+16f, -0x1.869ea2p+15f, 0x1.86a214p+14f}}});
+    Ray far;
+    far.origin = {-0x1.61c85p-1f, 0x1.1c3068p+0f, 0x1.21edp-6f};
+    far.direction = {0x1.869fc8p+16f, -0x1.86a026p+15f, 0x1.86a04ep+14f};
+    Hit candidate;
+    ASSERT_TRUE(moller_trumbore_candidate(far.origin, far.direction, 0, flat.intersect[0], 0,
+                                          candidate));
+    // Ray 0 hits an ordinary way (its key is the test's answer), ray 1 names the far point.
+    const Ray near = testing::aimed_rays(flat, 1, 5)[0];
+    Hit near_hit{kMissPrim, near.tfar};
+    intersect_moller_trumbore(near.origin, near.direction, near.tnear, flat.intersect[0], 0,
+                              near_hit);
+    const std::vector<Ray> rays = {near, far, near};
+    int isas_tested = 0;
+    for (Isa isa : kIsas) {
+        if (!isa_supported(isa)) continue;
+        ++isas_tested;
+        std::vector<std::atomic<std::uint64_t>> keys(rays.size());
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const bool hit = i == 1 || near_hit.is_hit();
+            keys[i] = hit ? hit_key(i == 1 ? candidate.t : near_hit.t, 0)
+                          : hit_key(kInfinity, kMissPrim);
+        }
+        std::vector<Hit> hits(rays.size());
+        std::vector<std::uint32_t> redo(rays.size());
+        ASSERT_EQ(simd::kernels(isa).finish_hits(rays, 0, rays.size(), keys.data(),
+                                                 flat.intersect.data(), hits.data(),
+                                                 redo.data()),
+                  1u)
+            << to_string(isa);
+        EXPECT_EQ(redo[0], 1u) << to_string(isa);
     }
     EXPECT_GE(isas_tested, 2);
 }

@@ -1,6 +1,7 @@
 // Every ISA's kernels against the scalar statements they implement, bit for bit:
 //  - the leaf, with the rays in the lanes and with the triangles in the lanes, against
-//    intersect_moller_trumbore over every pair, for every number of rays
+//    moller_trumbore_candidate (the test without its hit point check, which the tracer
+//    makes per leaf) over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit; both with
 //    every ray's own tnear read by its id, and with one tnear for all; and on a grid of
@@ -84,7 +85,7 @@ void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& f
         best_prim[at] = std::bit_cast<float>(expected[r].prim);
         if (!traceable) continue;
         for (std::uint32_t id = 0; id < count; ++id) {
-            intersect_moller_trumbore(rays[r].origin, rays[r].direction, rays[r].tnear,
+            moller_trumbore_candidate(rays[r].origin, rays[r].direction, rays[r].tnear,
                                       flat.intersect[id], id, expected[r]);
         }
     }

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <tuple>
 
 #include "glint/dacrt.h"
+#include "glint/isa.h"
 #include "glint/oracle.h"
 #include "test_support.h"
 
@@ -78,6 +80,52 @@ TEST(DacrtDegenerate, NoRaysAndOneTriangle) {
     EXPECT_NO_THROW(trace_dacrt_reference(flat, {}, none));
     EXPECT_THROW(trace_dacrt_reference(flat, testing::random_rays(2, 1), none),
                  std::invalid_argument);
+}
+
+// Soups moved far from the rays' origins, with small triangles: Moeller-Trumbore's t is then
+// least exact, and a candidate whose point lies off its triangle must not cull the real
+// closest hit (moller_trumbore.h, ray_box.h). Each case here gave the parallel tracer other
+// hits than the oracle's before hits had to name a point near their triangle.
+TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
+    struct Case {
+        SoupKind kind;
+        float scale, offset;
+        std::uint64_t seed;
+    };
+    for (const Case& c : {Case{SoupKind::huge_and_tiny, 0.1f, -3000, 1},
+                          Case{SoupKind::huge_and_tiny, 1, 1e4f, 2},
+                          Case{SoupKind::clustered, 0.01f, -3000, 3},
+                          Case{SoupKind::clustered, 1, 1e5f, 2}}) {
+        const FlatScene soup = testing::make_soup(c.kind, 500, c.seed);
+        std::vector<std::array<Vec3, 3>> tris;
+        const auto moved = [&](Vec3 p) {
+            return Vec3{p.x * c.scale + c.offset, p.y * c.scale - c.offset * 0.5f,
+                        p.z * c.scale + c.offset * 0.25f};
+        };
+        for (const IntersectTriangle& t : soup.intersect) {
+            tris.push_back({moved(t.v0), moved(t.v0 + t.e1), moved(t.v0 + t.e2)});
+        }
+        const FlatScene flat = testing::make_flat(tris);
+        const std::vector<Ray> rays =
+            testing::mixed_rays(flat, 2000, c.seed * 3 + static_cast<std::uint64_t>(c.kind));
+        std::vector<Hit> expected(rays.size()), actual(rays.size());
+        trace_oracle(flat, rays, expected);
+        const std::string where = testing::to_string(c.kind) + " x" + std::to_string(c.scale) +
+                                  " at " + std::to_string(c.offset);
+        std::size_t hits = 0;
+        for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
+        EXPECT_GT(hits, rays.size() / 4) << where;
+        trace_dacrt_reference(flat, rays, actual);
+        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
+        for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+            if (!isa_supported(isa)) continue;
+            DacrtOptions options;
+            options.isa = isa;
+            trace_dacrt(flat, rays, actual, options);
+            EXPECT_TRUE(testing::hits_identical(expected, actual))
+                << where << ", " << to_string(isa);
+        }
+    }
 }
 
 TEST(DacrtStatsTest, RecursionTestsFewerPairsThanBruteForce) {

@@ -31,6 +31,9 @@
 //    they are a large part of the frame.
 //  - u and v are not stored during the trace: at the end each ray's winning triangle is
 //    intersected once more with the same arithmetic, which reproduces t, u and v bit for bit.
+//    The leaves test moller_trumbore_candidate, and that last pass checks each winner's
+//    point (hit_point_near_triangle); a ray whose winner fails is traced again by the serial
+//    reference (docs/tracer.md, "Why pruning never changes an answer").
 
 #include <algorithm>
 #include <array>
@@ -42,6 +45,7 @@
 #include <vector>
 
 #include "glint/dacrt.h"
+#include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
 #include "dacrt_split.h"
 #include "hit_key.h"
@@ -160,6 +164,7 @@ struct DacrtWorkspace::Buffers {
     std::size_t key_capacity = 0;
     simd::RayStreamStorage records;
     std::vector<Triangle> triangles[2];  // the splitter's two arrays (dacrt_split.h)
+    std::vector<std::uint32_t> redo;     // finish_hits' rays to trace again, by chunk
     TaskScratchPool scratch;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
@@ -438,6 +443,19 @@ private:
     static constexpr std::size_t kSplitChunk = 8192;  // rays: fixed, like every work split
 };
 
+/// Traces rays[i] again for every index i of `redo` with the serial reference, whose leaves
+/// make the whole test, and writes their hits.
+void retrace_with_whole_test(const FlatScene& scene, std::span<const Ray> rays,
+                             std::span<Hit> hits, std::span<const std::uint32_t> redo) {
+    if (redo.empty()) return;
+    std::vector<Ray> again;
+    again.reserve(redo.size());
+    for (const std::uint32_t i : redo) again.push_back(rays[i]);
+    std::vector<Hit> found(again.size());
+    trace_dacrt_reference(scene, again, found);
+    for (std::size_t k = 0; k < redo.size(); ++k) hits[redo[k]] = found[k];
+}
+
 }  // namespace
 
 DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
@@ -491,11 +509,25 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.positive, 0, root,
                    true);
 
-    // Reproduce t, u, v of each winner with the same arithmetic.
+    // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that
+    // are no hits: the leaves test moller_trumbore_candidate, which keeps a t whose point
+    // lies far from its triangle (hit_point_near_triangle), and such a candidate may have
+    // culled the real winner. Those rays are traced again with the whole test, by the
+    // serial reference; a frame of ordinary scenes has none.
+    if (buffers.redo.size() < rays.size()) buffers.redo.resize(rays.size());
+    std::vector<std::size_t> redo_counts(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {
-        kernels.finish_hits(rays, c * kChunk, std::min(rays.size(), (c + 1) * kChunk),
-                            keys.data(), scene.intersect.data(), hits.data());
+        const std::size_t begin = c * kChunk, end = std::min(rays.size(), (c + 1) * kChunk);
+        redo_counts[c] = kernels.finish_hits(rays, begin, end, keys.data(),
+                                             scene.intersect.data(), hits.data(),
+                                             buffers.redo.data() + begin);
     }, 1);
+    std::vector<std::uint32_t> redo;  // in ray order, whatever the schedule
+    for (std::size_t c = 0; c < chunks; ++c) {
+        const auto first = buffers.redo.begin() + static_cast<std::ptrdiff_t>(c * kChunk);
+        redo.insert(redo.end(), first, first + static_cast<std::ptrdiff_t>(redo_counts[c]));
+    }
+    retrace_with_whole_test(scene, rays, hits, redo);
     return buffers.scratch.total_stats();
 }
 

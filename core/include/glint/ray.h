@@ -8,6 +8,9 @@
 //  - tfar = +inf means "no limit". A ray with a non-finite origin, direction or tnear, a NaN
 //    tfar, a zero direction or tnear > tfar misses everything (see ray_is_traceable).
 //  - Zero-area triangles (e1 x e2 == 0 in float) never hit.
+//  - A hit's point o + t d lies near its triangle: within its box widened by a slack
+//    relative to the magnitudes (hit_point_near_triangle in moller_trumbore.h), so that a t
+//    that float arithmetic got far wrong is not a hit.
 //  - Barycentrics follow Moeller-Trumbore: p = (1-u-v)*v0 + u*v1 + v*v2.
 
 #include <cstdint>

@@ -3,18 +3,24 @@
 //
 // A filter may keep a ray that misses a box (that only costs time) but must never drop a ray
 // whose Moeller-Trumbore test would report the closest hit inside it, or the tracer would
-// disagree with the oracle. The triangle test and the slab test round differently, so the box
-// is widened by a margin relative to the magnitudes involved (box coordinates and ray
-// origin): 2^-16 (about 128 float ulps) is far above the error of either test.
+// disagree with the oracle. The test's t can be far off where a ray grazes a triangle or the
+// triangle is small against its distance, so the test keeps a hit only where o + t d lies
+// within the triangle's box widened by 2^-17 of the magnitudes of the box and of the ray's
+// origin (hit_point_near_triangle). A box is widened by 2^-16 of its magnitude and of the
+// origin's: twice that, which leaves the slab test's own rounding (a few float ulps) far
+// inside.
 
 #include <cmath>
 
 #include "glint/aabb.h"
+#include "glint/moller_trumbore.h"
 #include "glint/ray.h"
 
 namespace glint {
 
 inline constexpr float kBoxMarginRelative = 1.0f / 65536.0f;
+static_assert(kBoxMarginRelative >= 2 * kHitPointSlackRelative,
+              "a box's margins must hold every point a hit may name");
 
 inline float max_abs(Vec3 a) {
     const float x = std::fabs(a.x), y = std::fabs(a.y), z = std::fabs(a.z);

@@ -99,7 +99,8 @@ struct LeafBest {
 /// Tests every ray of `rays`, which start where `starts` says, against every triangle of
 /// `triangles` (their data read from `by_id` by triangle id) and lowers each ray's best
 /// (t, prim) under the tie rule of ray.h, with exactly the arithmetic of
-/// intersect_moller_trumbore. Kernels::leaf puts the rays in the lanes and broadcasts each
+/// moller_trumbore_candidate: the caller checks each ray's winner's point
+/// (hit_point_near_triangle). Kernels::leaf puts the rays in the lanes and broadcasts each
 /// triangle; Kernels::leaf_triangle_lanes puts the triangles in the lanes and broadcasts each
 /// ray, which wastes fewer lanes where rays are few and triangles many. The results are the
 /// same, bit for bit.
@@ -133,10 +134,13 @@ using LoadRaysKernel = LoadedRays (*)(std::span<const Ray> rays, std::size_t beg
                                       std::atomic<std::uint64_t>* keys);
 
 /// The hits of rays[begin, end) from their final keys: t, u and v of each winner with
-/// exactly the arithmetic of intersect_moller_trumbore, Hit{} for a miss.
-using FinishHitsKernel = void (*)(std::span<const Ray> rays, std::size_t begin,
-                                  std::size_t end, const std::atomic<std::uint64_t>* keys,
-                                  const IntersectTriangle* by_id, Hit* hits);
+/// exactly the arithmetic of moller_trumbore_candidate, Hit{} for a miss. Returns how many
+/// winners name a point too far from their triangle to be a hit (hit_point_near_triangle),
+/// and writes their ray indices, in order, to `redo` (room for end - begin).
+using FinishHitsKernel = std::size_t (*)(std::span<const Ray> rays, std::size_t begin,
+                                         std::size_t end, const std::atomic<std::uint64_t>* keys,
+                                         const IntersectTriangle* by_id, Hit* hits,
+                                         std::uint32_t* redo);
 
 struct Kernels {
     PartitionKernel partition;

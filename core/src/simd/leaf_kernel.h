@@ -4,7 +4,7 @@
 // all of them (intersect_leaf_with), or W triangles in the lanes and one ray at a time
 // broadcast (intersect_leaf_triangle_lanes_with). Either copies its triangles' data
 // together first, a batch of kLeafBatch at a time, and tests pairs with test_pair_block.
-// Per lane that performs the float arithmetic of intersect_moller_trumbore
+// Per lane that performs the float arithmetic of moller_trumbore_candidate
 // (moller_trumbore.h) in the same order, with its sign flips, which are exact, placed
 // otherwise (see test_pair_block), so that every value it tests is that test's, bit for
 // bit; and the tie rule of ray.h. u and v are not needed here (the tracer recomputes them

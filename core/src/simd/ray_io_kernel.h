@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <span>
 
+#include "glint/moller_trumbore.h"
 #include "../hit_key.h"
 #include "kernels.h"
 
@@ -110,15 +111,41 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
     return loaded;
 }
 
+/// hit_point_near_triangle (moller_trumbore.h) lane by lane, with its operations in its
+/// order.
 template <typename V>
-void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
-                      const std::atomic<std::uint64_t>* keys, const IntersectTriangle* by_id,
-                      Hit* hits) {
+auto hit_point_near_triangle_lanes(const V (&o)[3], const V (&d)[3], V t, const V (&v0)[3],
+                                   const V (&e1)[3], const V (&e2)[3]) {
+    const auto max_abs3 = [](const V (&a)[3]) {
+        return max(max(abs(a[0]), abs(a[1])), abs(a[2]));
+    };
+    V lo[3], hi[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        const V v1 = v0[axis] + e1[axis], v2 = v0[axis] + e2[axis];
+        lo[axis] = min(min(v0[axis], v1), v2);
+        hi[axis] = max(max(v0[axis], v1), v2);
+    }
+    const V box_magnitude = max(max_abs3(lo), max_abs3(hi));
+    const V slack = (box_magnitude + max_abs3(o)) * V::broadcast(kHitPointSlackRelative);
+    auto near = t == t;  // true in every lane of a hit, whose t is finite
+    for (int axis = 0; axis < 3; ++axis) {
+        const V p = o[axis] + d[axis] * t;
+        near = mask_and(near, mask_and(p >= lo[axis] - slack, p <= hi[axis] + slack));
+    }
+    return near;
+}
+
+template <typename V>
+std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
+                             const std::atomic<std::uint64_t>* keys,
+                             const IntersectTriangle* by_id, Hit* hits, std::uint32_t* redo) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f);
     const float* triangle_lanes[W];
     alignas(64) float t_out[W], u_out[W], v_out[W];
     std::uint32_t prims[W];
+    unsigned near_bits = 0;
+    std::size_t redo_count = 0;
     for (std::size_t base = begin; base < end; base += W) {
         const std::size_t count = std::min<std::size_t>(W, end - base);
         bool any_hit = false;
@@ -144,7 +171,7 @@ void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t 
             const V v0x = vertex(0), v0y = vertex(1), v0z = vertex(2);
             const V e1x = vertex(3), e1y = vertex(4), e1z = vertex(5);
             const V e2x = vertex(6), e2y = vertex(7), e2z = vertex(8);
-            // The operations of intersect_moller_trumbore, in its order: the winner's test
+            // The operations of moller_trumbore_candidate, in its order: the winner's test
             // passed in the trace, so only t, u and v are computed again.
             const V ngx = e1y * e2z - e1z * e2y, ngy = e1z * e2x - e1x * e2z,
                     ngz = e1x * e2y - e1y * e2x;
@@ -155,9 +182,13 @@ void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t 
             const V v = flip_sign(-(e1x * cx + e1y * cy + e1z * cz), det);
             const V t = flip_sign(sx * ngx + sy * ngy + sz * ngz, det);
             const V abs_det = flip_sign(det, det);
-            (t / abs_det + zero).store(t_out);
+            const V t_hit = t / abs_det + zero;
+            t_hit.store(t_out);
             (u / abs_det).store(u_out);
             (v / abs_det).store(v_out);
+            near_bits = V::bits(hit_point_near_triangle_lanes<V>(
+                {ox, oy, oz}, {dx, dy, dz}, t_hit, {v0x, v0y, v0z}, {e1x, e1y, e1z},
+                {e2x, e2y, e2z}));
         }
         for (std::size_t lane = 0; lane < count; ++lane) {
             const std::uint32_t prim = prims[lane];
@@ -167,8 +198,12 @@ void finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t 
             }
             assert(t_out[lane] == t_of_key(keys[base + lane].load(std::memory_order_relaxed)));
             hits[base + lane] = Hit{prim, t_out[lane], u_out[lane], v_out[lane]};
+            if (!((near_bits >> lane) & 1)) {
+                redo[redo_count++] = static_cast<std::uint32_t>(base + lane);
+            }
         }
     }
+    return redo_count;
 }
 
 }  // namespace glint::simd
