@@ -1,7 +1,7 @@
 // Every ISA's kernels against the scalar statements they implement, bit for bit:
 //  - the leaf, with the rays in the lanes and with the triangles in the lanes, against
-//    moller_trumbore_candidate (the test without its hit point check, which the tracer
-//    makes per leaf) over every pair, for every number of rays
+//    moller_trumbore_candidate (the test without its hit point check, which the trace
+//    makes on each ray's final winner) over every pair, for every number of rays
 //    and triangles up to 40 (so every tail length of every width), with zero-area and
 //    duplicated triangles, NaN rays and rays that start with an earlier hit; both with
 //    every ray's own tnear read by its id, and with one tnear for all; and on a grid of
