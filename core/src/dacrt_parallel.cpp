@@ -45,7 +45,6 @@
 #include <vector>
 
 #include "glint/dacrt.h"
-#include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
 #include "dacrt_split.h"
 #include "hit_key.h"

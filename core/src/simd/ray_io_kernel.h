@@ -144,11 +144,11 @@ std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::
     const float* triangle_lanes[W];
     alignas(64) float t_out[W], u_out[W], v_out[W];
     std::uint32_t prims[W];
-    unsigned near_bits = 0;
     std::size_t redo_count = 0;
     for (std::size_t base = begin; base < end; base += W) {
         const std::size_t count = std::min<std::size_t>(W, end - base);
         bool any_hit = false;
+        unsigned near_bits = 0;  // the lanes whose winner's point is near its triangle
         for (int lane = 0; lane < W; ++lane) {
             const std::uint32_t prim =
                 static_cast<std::size_t>(lane) < count
