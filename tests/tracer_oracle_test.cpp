@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <random>
 #include <string>
 #include <tuple>
 
@@ -115,6 +117,82 @@ TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
         std::size_t hits = 0;
         for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
         EXPECT_GT(hits, rays.size() / 4) << where;
+        trace_dacrt_reference(flat, rays, actual);
+        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
+        for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+            if (!isa_supported(isa)) continue;
+            DacrtOptions options;
+            options.isa = isa;
+            trace_dacrt(flat, rays, actual, options);
+            EXPECT_TRUE(testing::hits_identical(expected, actual))
+                << where << ", " << to_string(isa);
+        }
+    }
+}
+
+// Boxes on a grid, as rooms and buildings are made, and rays on the grid's planes: origins on
+// the boxes' faces, edges and corners, directions with components of exactly +0 or -0 (the
+// filters' slab test divides by them) or along an axis, some rays lying in a face's plane.
+// Some boxes are flat (two coincident faces). Both tracers, at every ISA, against the oracle.
+TEST(DacrtBoxWorld, RaysOnTheGridPlanesMatchTheOracle) {
+    struct Case {
+        float scale, offset;  // grid point p lies at p * scale + offset on every axis
+        std::uint64_t seed;
+    };
+    for (const Case& c : {Case{1e-3f, 0, 1}, Case{1, 0, 2}, Case{1e3f, 0, 3}, Case{1, 1e4f, 4}}) {
+        std::mt19937_64 rng(c.seed);
+        std::uniform_int_distribution<int> cell(-4, 4), size(1, 3), pick(0, 9);
+        std::uniform_real_distribution<float> anywhere(-5.0f, 5.0f), unit(-1.0f, 1.0f);
+        const auto grid_point = [&](Vec3 p) {
+            return p * c.scale + Vec3{c.offset, c.offset, c.offset};
+        };
+        std::vector<std::array<Vec3, 3>> tris;
+        for (int b = 0; b < 80; ++b) {
+            const Vec3 lo{float(cell(rng)), float(cell(rng)), float(cell(rng))};
+            const Vec3 hi{lo.x + float(size(rng)), lo.y + float(size(rng)),
+                          pick(rng) == 0 ? lo.z : lo.z + float(size(rng))};
+            Vec3 corner[8];
+            for (int i = 0; i < 8; ++i) {
+                corner[i] = grid_point({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y,
+                                        i & 4 ? hi.z : lo.z});
+            }
+            for (const auto& q : {std::array{0, 1, 3, 2}, std::array{4, 5, 7, 6},
+                                  std::array{0, 1, 5, 4}, std::array{2, 3, 7, 6},
+                                  std::array{0, 2, 6, 4}, std::array{1, 3, 7, 5}}) {
+                tris.push_back({corner[q[0]], corner[q[1]], corner[q[2]]});
+                tris.push_back({corner[q[0]], corner[q[2]], corner[q[3]]});
+            }
+        }
+        const FlatScene flat = testing::make_flat(tris);
+
+        // A coordinate on a grid plane, halfway between two, or anywhere.
+        const auto coordinate = [&] {
+            const int k = pick(rng);
+            return k < 5 ? float(cell(rng)) : k < 8 ? float(cell(rng)) + 0.5f : anywhere(rng);
+        };
+        const auto component = [&] {
+            const int k = pick(rng);
+            return k < 3 ? 0.0f : k < 5 ? -0.0f : k == 5 ? 1.0f : k == 6 ? -1.0f : unit(rng);
+        };
+        std::vector<Ray> rays(3000);
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            Ray& r = rays[i];
+            r.origin = grid_point({coordinate(), coordinate(), coordinate()});  // in order: braces
+            r.direction = {component(), component(), component()};
+            if (r.direction.x == 0 && r.direction.y == 0 && r.direction.z == 0) {
+                r.direction.z = -1;
+            }
+            if (pick(rng) == 0) r.tfar = 2 * c.scale;
+            r.id = static_cast<std::uint32_t>(i);
+        }
+
+        std::vector<Hit> expected(rays.size()), actual(rays.size());
+        trace_oracle(flat, rays, expected);
+        const std::string where =
+            "scale " + std::to_string(c.scale) + ", offset " + std::to_string(c.offset);
+        std::size_t hits = 0;
+        for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
+        EXPECT_GT(hits, rays.size() / 3) << where;
         trace_dacrt_reference(flat, rays, actual);
         EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
         for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
