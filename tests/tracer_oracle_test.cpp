@@ -5,6 +5,7 @@
 
 #include <array>
 #include <random>
+#include <span>
 #include <string>
 #include <tuple>
 
@@ -84,6 +85,26 @@ TEST(DacrtDegenerate, NoRaysAndOneTriangle) {
                  std::invalid_argument);
 }
 
+// The serial reference and the parallel tracer at every ISA the CPU has give the oracle's
+// hits, of which there are more than `min_hits` (so that the case tests hits, not misses).
+void expect_both_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
+                                      std::size_t min_hits, const std::string& where) {
+    std::vector<Hit> expected(rays.size()), actual(rays.size());
+    trace_oracle(flat, rays, expected);
+    std::size_t hits = 0;
+    for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
+    EXPECT_GT(hits, min_hits) << where;
+    trace_dacrt_reference(flat, rays, actual);
+    EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
+    for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+        if (!isa_supported(isa)) continue;
+        DacrtOptions options;
+        options.isa = isa;
+        trace_dacrt(flat, rays, actual, options);
+        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", " << to_string(isa);
+    }
+}
+
 // Soups moved far from the rays' origins, with small triangles: Moeller-Trumbore's t is then
 // least exact, and a candidate whose point lies off its triangle must not cull the real
 // closest hit (moller_trumbore.h, ray_box.h). Each case here gave the parallel tracer other
@@ -110,23 +131,10 @@ TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
         const FlatScene flat = testing::make_flat(tris);
         const std::vector<Ray> rays =
             testing::mixed_rays(flat, 2000, c.seed * 3 + static_cast<std::uint64_t>(c.kind));
-        std::vector<Hit> expected(rays.size()), actual(rays.size());
-        trace_oracle(flat, rays, expected);
-        const std::string where = testing::to_string(c.kind) + " x" + std::to_string(c.scale) +
-                                  " at " + std::to_string(c.offset);
-        std::size_t hits = 0;
-        for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
-        EXPECT_GT(hits, rays.size() / 4) << where;
-        trace_dacrt_reference(flat, rays, actual);
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
-        for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
-            if (!isa_supported(isa)) continue;
-            DacrtOptions options;
-            options.isa = isa;
-            trace_dacrt(flat, rays, actual, options);
-            EXPECT_TRUE(testing::hits_identical(expected, actual))
-                << where << ", " << to_string(isa);
-        }
+        expect_both_tracers_match_oracle(flat, rays, rays.size() / 4,
+                                         testing::to_string(c.kind) + " x" +
+                                             std::to_string(c.scale) + " at " +
+                                             std::to_string(c.offset));
     }
 }
 
@@ -186,23 +194,9 @@ TEST(DacrtBoxWorld, RaysOnTheGridPlanesMatchTheOracle) {
             r.id = static_cast<std::uint32_t>(i);
         }
 
-        std::vector<Hit> expected(rays.size()), actual(rays.size());
-        trace_oracle(flat, rays, expected);
-        const std::string where =
-            "scale " + std::to_string(c.scale) + ", offset " + std::to_string(c.offset);
-        std::size_t hits = 0;
-        for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
-        EXPECT_GT(hits, rays.size() / 3) << where;
-        trace_dacrt_reference(flat, rays, actual);
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
-        for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
-            if (!isa_supported(isa)) continue;
-            DacrtOptions options;
-            options.isa = isa;
-            trace_dacrt(flat, rays, actual, options);
-            EXPECT_TRUE(testing::hits_identical(expected, actual))
-                << where << ", " << to_string(isa);
-        }
+        expect_both_tracers_match_oracle(
+            flat, rays, rays.size() / 3,
+            "scale " + std::to_string(c.scale) + ", offset " + std::to_string(c.offset));
     }
 }
 
