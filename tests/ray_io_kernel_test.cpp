@@ -68,13 +68,15 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                 std::vector<std::atomic<std::uint64_t>> keys(end);
                 for (auto& key : keys) key = 42;
 
-                const simd::LoadedRays loaded = load_rays(rays, begin, end, out, keys.data());
+                const Vec3 centre{0.25f, -0.5f, 0.0f};
+                const simd::LoadedRays loaded =
+                    load_rays(rays, begin, end, centre, out, keys.data());
 
                 const std::string where = std::string(to_string(isa)) + ", rays [" +
                                           std::to_string(begin) + ", " + std::to_string(end) + ")";
                 simd::RayStreamStorage expected_storage;
                 const simd::RayStream expected = expected_storage.view(end);
-                std::array<std::size_t, 3> expected_positive = {};
+                simd::BelowCentre expected_below = {};
                 float least_tnear = kInfinity, greatest_tnear = -kInfinity;
                 for (std::size_t i = 0; i < end; ++i) {
                     if (i < begin) {
@@ -96,10 +98,11 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                         greatest_tnear = std::max(greatest_tnear, r.tnear);
                     }
                     for (int axis = 0; axis < 3; ++axis) {
-                        expected_positive[axis] += expected.fields[simd::dx + axis][i] >= 0 ? 1 : 0;
+                        expected_below[axis] +=
+                            expected.fields[simd::ox + axis][i] < centre[axis] ? 1 : 0;
                     }
                 }
-                EXPECT_EQ(loaded.positive, expected_positive) << where;
+                EXPECT_EQ(loaded.below_centre, expected_below) << where;
                 EXPECT_EQ(loaded.least_tnear, least_tnear) << where;
                 EXPECT_EQ(loaded.greatest_tnear, greatest_tnear) << where;
             }

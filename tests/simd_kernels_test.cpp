@@ -218,7 +218,7 @@ Aabb random_box(std::mt19937& rng) {
 // The reference filter: the scalar slab test on each record, in order.
 struct Kept {
     std::vector<std::uint32_t> ids, dropped;
-    std::array<std::size_t, 3> positive = {};
+    simd::BelowCentre below_centre = {};  // of the kept rays, below the box's centre
 };
 
 Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
@@ -230,8 +230,9 @@ Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
         const bool keep = ray_overlaps_box(origin, inv, ray_margin(origin), tnear,
                                            s.fields[simd::tfar][i], box, box_margin(box));
         (keep ? kept.ids : kept.dropped).push_back(s.ray_id(i));
+        const Vec3 centre = simd::ordering_centre(box);
         for (int axis = 0; axis < 3; ++axis) {
-            if (keep && s.direction(i)[axis] >= 0) ++kept.positive[axis];
+            if (keep && origin[axis] < centre[axis]) ++kept.below_centre[axis];
         }
     }
     return kept;
@@ -245,7 +246,7 @@ void expect_partitioned(const simd::RayStream& stream, const simd::RayStream& al
                         const simd::FilterResult& result, bool keeps_dropped,
                         const std::string& where) {
     ASSERT_EQ(result.count, kept.ids.size()) << where;
-    EXPECT_EQ(result.positive, kept.positive) << where;
+    EXPECT_EQ(result.below_centre, kept.below_centre) << where;
     for (std::size_t j = 0; j < (keeps_dropped ? stream.size : kept.ids.size()); ++j) {
         const std::uint32_t id = j < kept.ids.size() ? kept.ids[j] : kept.dropped[j - kept.ids.size()];
         for (int f = 0; f < simd::kRayFields; ++f) {
@@ -291,8 +292,8 @@ void expect_split_in_chunks_alike(const simd::Kernels& k, Isa isa, std::span<con
     }
     ASSERT_EQ(total.near.count, split.near.count) << where << ", chunks";
     ASSERT_EQ(total.far.count, split.far.count) << where << ", chunks";
-    EXPECT_EQ(total.near.positive, split.near.positive) << where << ", chunks";
-    EXPECT_EQ(total.far.positive, split.far.positive) << where << ", chunks";
+    EXPECT_EQ(total.near.below_centre, split.near.below_centre) << where << ", chunks";
+    EXPECT_EQ(total.far.below_centre, split.far.below_centre) << where << ", chunks";
     for (int side = 0; side < 2; ++side) {
         const simd::RayStream& expected = side ? far : near;
         const simd::RayStream& got = side ? far_out : near_out;
@@ -344,7 +345,7 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             expect_partitioned(stream_for_split, split_storage.view(n + 8), original, near,
                                split.near, false, where + ", split near");
             ASSERT_EQ(split.far.count, far.ids.size()) << where;
-            EXPECT_EQ(split.far.positive, far.positive) << where;
+            EXPECT_EQ(split.far.below_centre, far.below_centre) << where;
             const simd::RayStream copied = far_out.view(n);
             for (std::size_t j = 0; j < far.ids.size(); ++j) {
                 ASSERT_EQ(copied.ray_id(j), far.ids[j]) << where << ", split far";

@@ -198,12 +198,13 @@ public:
           chunked_split_depth_(chunked_split_depth()) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
-    /// `positive[axis]`: how many of the rays point along +axis. `scratch` belongs to this
+    /// `below_centre[axis]`: how many of the rays start below the centre of the node's box
+    /// on that axis (simd::ordering_centre). `scratch` belongs to this
     /// task until it returns. `may_discard`: whether nothing reads the caller's stream after
     /// this node, so that the node may drop the rays neither child keeps; true only when
     /// every node above that shares the stream split it in one pass (see below).
     void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
-                 simd::RayStream rays, const std::array<std::size_t, 3>& positive,
+                 simd::RayStream rays, const simd::BelowCentre& below_centre,
                  std::size_t depth, TaskScratch& scratch, bool may_discard) {
         DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
@@ -220,8 +221,11 @@ public:
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 
-        // Near child first, by the majority of the rays' directions along the split axis.
-        const bool left_first = 2 * positive[axis] >= rays.size;
+        // Near child first: the lower one if at least half the rays start below the node's
+        // centre on the split axis. (The rays' directions, the thesis's rule, order the
+        // children worse for rays that start among the triangles: on the full dragon's
+        // reflection and diffuse rays they gave 8% more pair tests.)
+        const bool left_first = 2 * below_centre[axis] >= rays.size;
         const NodeBounds& near_bounds = left_first ? split.left : split.right;
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
         const Aabb near_box = scene_.grid.world_box(near_bounds.box);
@@ -229,13 +233,13 @@ public:
         const auto near_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
                                     TaskScratch& task, bool discard) {
             recurse(left_first ? tri_begin : tri_mid, left_first ? tri_mid : tri_end,
-                    split.array, near_bounds, stream.first(kept.count), kept.positive,
+                    split.array, near_bounds, stream.first(kept.count), kept.below_centre,
                     depth + 1, task, discard);
         };
         const auto far_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
                                    TaskScratch& task, bool discard) {
             recurse(left_first ? tri_mid : tri_begin, left_first ? tri_end : tri_mid,
-                    split.array, far_bounds, stream.first(kept.count), kept.positive,
+                    split.array, far_bounds, stream.first(kept.count), kept.below_centre,
                     depth + 1, task, discard);
         };
 
@@ -473,10 +477,15 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     }
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
-    // One key and one record per ray, written in parallel chunks, each of which also counts
-    // its rays along +x, +y, +z and bounds their tnear (integer sums and minima: the same
-    // for any schedule).
+    // The root's triangles and bounds first: the rays are counted against its centre.
     const simd::Kernels kernels = simd::kernels(resolve_isa(options.isa));
+    const NodeBounds root_bounds =
+        copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
+    const Vec3 root_centre = simd::ordering_centre(scene.grid.world_box(root_bounds.box));
+
+    // One key and one record per ray, written in parallel chunks, each of which also counts
+    // its rays below the root's centre and bounds their tnear (integer sums and minima: the
+    // same for any schedule).
     const std::span<std::atomic<std::uint64_t>> keys = buffers.keys_for(rays.size());
     const simd::RayStream records = buffers.records.view(rays.size());
     constexpr std::size_t kChunk = 8192;
@@ -485,27 +494,25 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
     std::vector<simd::LoadedRays> chunk_loaded(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {
         chunk_loaded[c] = kernels.load_rays(rays, c * kChunk,
-                                            std::min(rays.size(), (c + 1) * kChunk), records,
-                                            keys.data());
+                                            std::min(rays.size(), (c + 1) * kChunk),
+                                            root_centre, records, keys.data());
     }, 1);
     simd::LoadedRays loaded;
     for (const simd::LoadedRays& chunk : chunk_loaded) {
-        for (int axis = 0; axis < 3; ++axis) loaded.positive[axis] += chunk.positive[axis];
+        for (int axis = 0; axis < 3; ++axis) loaded.below_centre[axis] += chunk.below_centre[axis];
         loaded.least_tnear = std::min(loaded.least_tnear, chunk.least_tnear);
         loaded.greatest_tnear = std::max(loaded.greatest_tnear, chunk.greatest_tnear);
     }
     ParallelDacrt tracer(
         scene, options, kernels,
         simd::RayStarts::of(rays, loaded.least_tnear, loaded.greatest_tnear), keys, buffers);
-    const NodeBounds root_bounds =
-        copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
     TaskScratch& root = buffers.scratch.root();
     root.task_rays = rays.size();
     root.copies_held = 0;
-    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.positive, 0, root,
+    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.below_centre, 0, root,
                    true);
 
     // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that

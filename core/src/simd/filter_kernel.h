@@ -17,15 +17,18 @@
 
 namespace glint::simd {
 
-/// A box's planes, moved out by its margin, and where the rays start, broadcast.
+/// A box's planes, moved out by its margin, where the rays start, and the box's
+/// ordering_centre, broadcast.
 template <typename V>
 struct BoxLanes {
-    V lo[3], hi[3], tnear;
+    V lo[3], hi[3], tnear, centre[3];
     BoxLanes(const Aabb& box, float box_margin, float tnear_floor)
         : tnear(V::broadcast(tnear_floor)) {
+        const Vec3 c = ordering_centre(box);
         for (int axis = 0; axis < 3; ++axis) {
             lo[axis] = V::broadcast(box.lo[axis] - box_margin);
             hi[axis] = V::broadcast(box.hi[axis] + box_margin);
+            centre[axis] = V::broadcast(c[axis]);
         }
     }
 };
@@ -76,13 +79,12 @@ struct RayBlock {
         return V::bits(t_enter <= t_exit);
     }
 
-    /// Adds the lanes in `lanes` to the count and the positive directions of `result`.
-    void count(unsigned lanes, FilterResult& result) const {
-        const V zero = V::broadcast(0.0f);
+    /// Adds the lanes in `lanes`, kept for `box`, to the counts of `result`.
+    void count(unsigned lanes, const BoxLanes<V>& box, FilterResult& result) const {
         result.count += static_cast<std::size_t>(std::popcount(lanes));
         for (int axis = 0; axis < 3; ++axis) {
-            result.positive[axis] +=
-                static_cast<std::size_t>(std::popcount(V::bits(f[dx + axis] >= zero) & lanes));
+            result.below_centre[axis] += static_cast<std::size_t>(
+                std::popcount(V::bits(f[ox + axis] < box.centre[axis]) & lanes));
         }
     }
 
@@ -151,7 +153,7 @@ FilterResult partition_rays_with(RayStream rays, float tnear, const Aabb& box,
             block.store_packed(keep, rays, kept.count);
         }
         block.store_packed(drop, scratch, dropped);
-        block.count(keep, kept);
+        block.count(keep, lanes, kept);
         dropped += static_cast<std::size_t>(std::popcount(drop));
     });
     for (int k = 0; k < kRayFields; ++k) {
@@ -176,8 +178,8 @@ struct SplitBoxes {
     Sides filter(const RayBlock<V>& block, unsigned valid, SplitResult& result) const {
         const SlabLanes<V> slab = block.slab();  // once for both boxes
         const Sides sides{block.overlaps(near, slab) & valid, block.overlaps(far, slab) & valid};
-        block.count(sides.near, result.near);
-        block.count(sides.far, result.far);
+        block.count(sides.near, near, result.near);
+        block.count(sides.far, far, result.far);
         return sides;
     }
 };

@@ -20,16 +20,26 @@
 
 namespace glint::simd {
 
-/// What a filter kept: how many rays, and how many of them point along +x, +y and +z
-/// (direction >= 0), which orders the children of the node they go to.
+/// The point that orders a node's children: its box's centre. A ray whose origin lies below
+/// it on the split axis most likely enters the lower child first, wherever it points; the
+/// rays of a trace of secondary rays start inside the scene, among its triangles.
+inline Vec3 ordering_centre(const Aabb& box) { return (box.lo + box.hi) * 0.5f; }
+
+/// Per axis, how many rays' origins lie below `centre` (origin < centre): the near child of
+/// the node whose box centre it is is the lower one if they are at least half the rays.
+using BelowCentre = std::array<std::size_t, 3>;
+
+/// What a filter kept: how many rays, and how many of them start below the centre of the
+/// box they were kept for (ordering_centre), which orders the children of the node they go
+/// to.
 struct FilterResult {
     std::size_t count = 0;
-    std::array<std::size_t, 3> positive = {};
+    BelowCentre below_centre = {};
 
     /// Adds another run's rays (a chunk of the same filter).
     FilterResult& operator+=(const FilterResult& part) {
         count += part.count;
-        for (std::size_t axis = 0; axis < 3; ++axis) positive[axis] += part.positive[axis];
+        for (std::size_t axis = 0; axis < 3; ++axis) below_centre[axis] += part.below_centre[axis];
         return *this;
     }
 };
@@ -120,17 +130,18 @@ inline constexpr std::size_t kLeafBatch = 128;
 
 /// What load_rays found in the rays it loaded.
 struct LoadedRays {
-    std::array<std::size_t, 3> positive = {};  // how many point along +x, +y and +z
-    float least_tnear = kInfinity;             // of the traceable rays (RayStarts::of)
+    BelowCentre below_centre = {};  // how many start below the centre it was given
+    float least_tnear = kInfinity;  // of the traceable rays (RayStarts::of)
     float greatest_tnear = -kInfinity;
 };
 
 /// Writes rays[begin, end) as the records [begin, end) of `out`, each with its index as id,
 /// and sets each one's key to (tfar, kMissPrim) (hit_key.h); an untraceable ray gets the
-/// record of store_ray and the key (+inf, kMissPrim). Whole vectors are stored: unless
-/// `end` is the stream's end, end - begin must be a multiple of kMaxLanes.
+/// record of store_ray and the key (+inf, kMissPrim). Counts the rays below `centre` (the
+/// root's ordering_centre). Whole vectors are stored: unless `end` is the stream's end,
+/// end - begin must be a multiple of kMaxLanes.
 using LoadRaysKernel = LoadedRays (*)(std::span<const Ray> rays, std::size_t begin,
-                                      std::size_t end, RayStream out,
+                                      std::size_t end, Vec3 centre, RayStream out,
                                       std::atomic<std::uint64_t>* keys);
 
 /// The hits of rays[begin, end) from their final keys: t, u and v of each winner with

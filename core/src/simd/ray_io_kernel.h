@@ -58,7 +58,7 @@ void prefetch_blocks_ahead(std::span<const Ray> rays, std::size_t base) {
 
 template <typename V>
 LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
-                          RayStream out, std::atomic<std::uint64_t>* keys) {
+                          Vec3 centre, RayStream out, std::atomic<std::uint64_t>* keys) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
     LoadedRays loaded;
@@ -86,7 +86,8 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
         for (int axis = 0; axis < 3; ++axis) {
             o[axis].store(out.fields[RayField::ox + axis] + base);
             d[axis].store(out.fields[RayField::dx + axis] + base);
-            loaded.positive[axis] += std::popcount(V::bits(d[axis] >= zero) & valid);
+            loaded.below_centre[axis] +=
+                std::popcount(V::bits(o[axis] < V::broadcast(centre[axis])) & valid);
         }
         select(traceable, tfar, minus_inf).store(out.fields[RayField::tfar] + base);
         select(traceable, tfar + zero, inf).store(key_t_lanes);
