@@ -223,6 +223,7 @@ struct Kept {
 
 Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
     Kept kept;
+    const Vec3 centre = simd::ordering_centre(box);
     for (std::size_t i = 0; i < s.size; ++i) {
         const Vec3 origin = s.origin(i);
         const Vec3 inv{safe_inverse(s.fields[simd::dx][i]), safe_inverse(s.fields[simd::dy][i]),
@@ -230,7 +231,6 @@ Kept kept_by_slab_test(const simd::RayStream& s, float tnear, const Aabb& box) {
         const bool keep = ray_overlaps_box(origin, inv, ray_margin(origin), tnear,
                                            s.fields[simd::tfar][i], box, box_margin(box));
         (keep ? kept.ids : kept.dropped).push_back(s.ray_id(i));
-        const Vec3 centre = simd::ordering_centre(box);
         for (int axis = 0; axis < 3; ++axis) {
             if (keep && origin[axis] < centre[axis]) ++kept.below_centre[axis];
         }

@@ -61,6 +61,8 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
                           Vec3 centre, RayStream out, std::atomic<std::uint64_t>* keys) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
+    const V centre_lanes[3] = {V::broadcast(centre[0]), V::broadcast(centre[1]),
+                               V::broadcast(centre[2])};
     LoadedRays loaded;
     V least_tnear = inf, greatest_tnear = minus_inf;
     alignas(64) float key_t_lanes[W];
@@ -87,7 +89,7 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
             o[axis].store(out.fields[RayField::ox + axis] + base);
             d[axis].store(out.fields[RayField::dx + axis] + base);
             loaded.below_centre[axis] +=
-                std::popcount(V::bits(o[axis] < V::broadcast(centre[axis])) & valid);
+                std::popcount(V::bits(o[axis] < centre_lanes[axis]) & valid);
         }
         select(traceable, tfar, minus_inf).store(out.fields[RayField::tfar] + base);
         select(traceable, tfar + zero, inf).store(key_t_lanes);
