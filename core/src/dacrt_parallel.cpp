@@ -40,6 +40,7 @@
 #include <atomic>
 #include <bit>
 #include <cassert>
+#include <deque>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -68,6 +69,25 @@ struct LeafScratch {
     }
 };
 
+/// Storage for the far child's rays of the splits that copy without spawning, in one task.
+/// Such copies nest (each is released before its caller's) and only their task makes them,
+/// so they form a stack of the task's own, with no lock. (Taken from the shared pool, at two
+/// lock operations a split and 30,000 a frame of dragon-room:2's reflection rays, they made
+/// the two threads of a frame wait on each other in the kernel.) A deque keeps each storage
+/// in place as the stack grows, and they are kept from frame to frame.
+class SerialCopies {
+public:
+    simd::RayStreamStorage& push() {
+        if (used_ == storage_.size()) storage_.emplace_back();
+        return storage_[used_++];
+    }
+    void pop() { --used_; }
+
+private:
+    std::deque<simd::RayStreamStorage> storage_;
+    std::size_t used_ = 0;
+};
+
 /// What one task uses while it recurses serially: owned by the task, not by a thread (a
 /// thread waiting in a fork may run any other task meanwhile), and handed down to the near
 /// child of every split. The far child of a parallel split takes one from the pool (and a
@@ -85,6 +105,8 @@ struct TaskScratch {
     std::size_t task_rays = 0;
     std::size_t copies_held = 0;
     std::size_t depth = 0;             // the pool's free list it belongs to
+
+    SerialCopies serial_copies;        // the far children's rays of its copying splits
 };
 
 /// Every task scratch of a workspace: the root's, and those the far children of parallel
@@ -253,8 +275,7 @@ public:
             // One pass for both children, as a spawning split does, and a copy of the far
             // child's rays, which it traces after the near child, its bounds lowered to the
             // keys first: the near child's hits cull it one level later than in place.
-            TaskScratch& far_storage = pool_.acquire(rays.size, depth);
-            const simd::RayStream far_rays = far_storage.rays.view(rays.size);
+            const simd::RayStream far_rays = scratch.serial_copies.push().view(rays.size);
             const simd::SplitResult filtered =
                 kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
                                box_margin(far_box), far_rays);
@@ -265,7 +286,7 @@ public:
             lower_tfar_to_keys(far_rays.first(filtered.far.count));
             far_child(far_rays, filtered.far, scratch, true);
             scratch.copies_held -= rays.size;
-            pool_.release(far_storage);
+            scratch.serial_copies.pop();
             return;
         }
         if (!spawn) {
