@@ -77,11 +77,23 @@ struct LeafScratch {
 /// in place as the stack grows, and they are kept from frame to frame.
 class SerialCopies {
 public:
-    simd::RayStreamStorage& push() {
-        if (used_ == storage_.size()) storage_.emplace_back();
-        return storage_[used_++];
-    }
-    void pop() { --used_; }
+    /// The top of the stack, held until this goes out of scope.
+    class Held {
+    public:
+        explicit Held(SerialCopies& stack) : stack_(stack) {
+            if (stack_.used_ == stack_.storage_.size()) stack_.storage_.emplace_back();
+            storage_ = &stack_.storage_[stack_.used_++];
+        }
+        ~Held() { --stack_.used_; }
+        Held(const Held&) = delete;
+        Held& operator=(const Held&) = delete;
+
+        simd::RayStream view(std::size_t n) { return storage_->view(n); }
+
+    private:
+        SerialCopies& stack_;
+        simd::RayStreamStorage* storage_;
+    };
 
 private:
     std::deque<simd::RayStreamStorage> storage_;
@@ -275,7 +287,8 @@ public:
             // One pass for both children, as a spawning split does, and a copy of the far
             // child's rays, which it traces after the near child, its bounds lowered to the
             // keys first: the near child's hits cull it one level later than in place.
-            const simd::RayStream far_rays = scratch.serial_copies.push().view(rays.size);
+            SerialCopies::Held far_storage(scratch.serial_copies);
+            const simd::RayStream far_rays = far_storage.view(rays.size);
             const simd::SplitResult filtered =
                 kernels_.split(rays, starts_.floor, near_box, box_margin(near_box), far_box,
                                box_margin(far_box), far_rays);
@@ -286,7 +299,6 @@ public:
             lower_tfar_to_keys(far_rays.first(filtered.far.count));
             far_child(far_rays, filtered.far, scratch, true);
             scratch.copies_held -= rays.size;
-            scratch.serial_copies.pop();
             return;
         }
         if (!spawn) {
