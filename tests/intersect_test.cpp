@@ -120,7 +120,7 @@ TEST(Intersect, InvalidRaysMiss) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const Ray good = ray_along_z({0.2f, 0.2f, 0});
     ASSERT_TRUE(trace_both(flat, good).is_hit());
-    std::vector<Ray> bad(8, good);
+    std::vector<Ray> bad(9, good);
     bad[0].origin.x = nan;
     bad[1].direction.z = nan;
     bad[2].origin.y = kInfinity;
@@ -130,10 +130,19 @@ TEST(Intersect, InvalidRaysMiss) {
     bad[6].tnear = 3;
     bad[6].tfar = 1;  // tnear > tfar
     bad[7].direction.x = -kInfinity;
+    bad[8].direction = {0, -0x1p-101f, 0x1.fffffep-101f};  // every component below 2^-100
     for (const Ray& r : bad) {
         EXPECT_FALSE(ray_is_traceable(r));
         EXPECT_FALSE(trace_both(flat, r).is_hit());
     }
+}
+
+// kLeastDirection is the bound: a direction of exactly 2^-100 along z hits at t = 2^101.
+TEST(Intersect, TheLeastDirectionHits) {
+    const FlatScene flat = make_flat({tri_at(2)});
+    const Hit h = trace_both(flat, ray_along_z({0.2f, 0.2f, 0}, kLeastDirection));
+    ASSERT_TRUE(h.is_hit());
+    EXPECT_EQ(h.t, 0x1p101f);
 }
 
 // A triangle 1-2 float ulps across, 10^5 from the origin, and a ray from near the origin:

@@ -33,7 +33,7 @@ std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
         Ray& r = rays[i];
         // clang-format off
-        switch (i % 13) {
+        switch (i % 14) {
             case 1: r.origin.y = nan; break;
             case 2: r.direction.z = kInfinity; break;
             case 3: r.direction = {0, 0, 0}; break;
@@ -43,6 +43,12 @@ std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
             case 7: r.tfar = 3.5f; break;
             case 8: r.direction = {-r.direction.x, -0.0f, r.direction.z}; break;
             case 9: r.tnear = -kInfinity; break;
+            case 10: r.direction = {0x1p-101f, -0x1.fffffep-101f, 0}; break;  // vanishing
+            case 11:  // short but traceable: the same segment, with t in units 2^99 shorter
+                r.direction = {std::ldexp(r.direction.x, -99), std::ldexp(r.direction.y, -99),
+                               std::ldexp(r.direction.z, -99)};
+                r.tnear = std::ldexp(r.tnear, 99), r.tfar = std::ldexp(r.tfar, 99);
+                break;
             default: break;
         }
         // clang-format on
@@ -160,7 +166,8 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
                 }
             }
         }
-        EXPECT_GT(hit_count, ray_count / 3) << to_string(isa) << ": too few rays hit to test";
+        // Half the edge cases cannot hit; a quarter of all rays hitting leaves enough to test.
+        EXPECT_GT(hit_count, ray_count / 4) << to_string(isa) << ": too few rays hit to test";
     }
     EXPECT_GE(isas_tested, 2);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <random>
 #include <span>
 #include <string>
@@ -135,6 +136,29 @@ TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
                                          testing::to_string(c.kind) + " x" +
                                              std::to_string(c.scale) + " at " +
                                              std::to_string(c.offset));
+    }
+}
+
+// Directions far shorter than unit length: t grows as |d| shrinks, and the filters' slab test,
+// which replaces the components it cannot invert (ray_box.h, kTinyDirection), must still
+// keep every ray whose hit lies in a box. Down to the least traceable direction (2^-100 of
+// unit length; ray.h) both tracers give the oracle's hits. (With 1e-20 as the replacement
+// both tracers missed hits of the rays shortened by 2^-70 and more.)
+TEST(DacrtShortDirections, BothTracersMatchTheOracle) {
+    for (const SoupKind kind : {SoupKind::uniform, SoupKind::huge_and_tiny}) {
+        const FlatScene flat = testing::make_soup(kind, 500, 6);
+        const std::vector<Ray> unit = testing::mixed_rays(flat, 2000, 17);
+        for (const int shorter_by : {30, 70, 90, 99}) {
+            std::vector<Ray> rays = unit;
+            for (Ray& r : rays) {
+                r.direction = {std::ldexp(r.direction.x, -shorter_by),
+                               std::ldexp(r.direction.y, -shorter_by),
+                               std::ldexp(r.direction.z, -shorter_by)};
+            }
+            expect_both_tracers_match_oracle(flat, rays, rays.size() / 4,
+                                             testing::to_string(kind) + ", directions x 2^-" +
+                                                 std::to_string(shorter_by));
+        }
     }
 }
 

@@ -6,13 +6,15 @@
 //  - Triangles are two-sided.
 //  - On equal t the smaller triangle id wins.
 //  - tfar = +inf means "no limit". A ray with a non-finite origin, direction or tnear, a NaN
-//    tfar, a zero direction or tnear > tfar misses everything (see ray_is_traceable).
+//    tfar, a vanishing direction (every component below kLeastDirection in magnitude, zero
+//    included) or tnear > tfar misses everything (see ray_is_traceable).
 //  - Zero-area triangles (e1 x e2 == 0 in float) never hit.
 //  - A hit's point o + t d lies near its triangle: within its box widened by a slack
 //    relative to the magnitudes (hit_point_near_triangle in moller_trumbore.h), so that a t
 //    that float arithmetic got far wrong is not a hit.
 //  - Barycentrics follow Moeller-Trumbore: p = (1-u-v)*v0 + u*v1 + v*v2.
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -42,12 +44,20 @@ struct Hit {
 };
 static_assert(sizeof(Hit) == 16, "Hit is a 16-byte record in .hits files");
 
+/// A direction needs a component of at least this magnitude, 2^-100, to hit anything. Below
+/// it t (in units of |direction|) exceeds 2^100 times the distance travelled, and the
+/// filters' slab test, whose inverted directions must stay finite, could not bound it
+/// (ray_box.h, kTinyDirection).
+inline constexpr float kLeastDirection = 0x1p-100f;
+
 /// True when the ray can hit anything under the semantics above.
 inline bool ray_is_traceable(const Ray& r) {
-    const bool zero_direction = r.direction.x == 0 && r.direction.y == 0 && r.direction.z == 0;
+    const bool vanishing = std::fabs(r.direction.x) < kLeastDirection &&
+                           std::fabs(r.direction.y) < kLeastDirection &&
+                           std::fabs(r.direction.z) < kLeastDirection;
     // Written so that NaN fails: !(tnear <= tfar) is true for a NaN tfar.
     return is_finite(r.origin) && is_finite(r.direction) && std::isfinite(r.tnear) &&
-           !zero_direction && r.tnear <= r.tfar;
+           !vanishing && r.tnear <= r.tfar;
 }
 
 /// The tie rule: does a candidate (t, prim) beat the current best (best_t, best_prim)?

@@ -11,6 +11,7 @@
 // inside.
 
 #include <cmath>
+#include <limits>
 
 #include "glint/aabb.h"
 #include "glint/moller_trumbore.h"
@@ -38,9 +39,14 @@ struct RaySlab {
     float margin = 0;  // ray_margin(origin)
 };
 
-/// Direction components smaller than this are replaced by it (with their sign): 1/kTinyDirection
-/// stays finite, so (lo - o) * inv is never NaN.
-inline constexpr float kTinyDirection = 1e-20f;
+/// Direction components smaller than this (zeros and subnormals) are replaced by it, with
+/// their sign: 1/kTinyDirection = 2^126 stays finite, so (lo - o) * inv is never NaN. A
+/// replaced component narrows its slab's interval, to about +-2^126 times the margins
+/// (2^-16 of the magnitudes), while a hit lies at most 2 / |largest component| times those
+/// magnitudes away in t: so no hit is dropped while some component reaches 2^-109, and
+/// traceable rays have one of at least kLeastDirection = 2^-100 (ray.h). (It was 1e-20,
+/// which could drop the hits of rays whose components were all below about 1e-15.)
+inline constexpr float kTinyDirection = std::numeric_limits<float>::min();
 
 inline float safe_inverse(float d) {
     // A select, no branch; the SIMD filter (simd/filter_kernel.h) does the same per lane.

@@ -61,6 +61,7 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
                           Vec3 centre, RayStream out, std::atomic<std::uint64_t>* keys) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f), inf = V::broadcast(kInfinity), minus_inf = -inf;
+    const V least_direction = V::broadcast(kLeastDirection);
     const V centre_lanes[3] = {V::broadcast(centre[0]), V::broadcast(centre[1]),
                                V::broadcast(centre[2])};
     LoadedRays loaded;
@@ -76,12 +77,12 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
         const V tnear = field(kTnearAt), tfar = field(kTfarAt);
         // ray_is_traceable, lane by lane: |x| < inf fails for infinities and NaN.
         auto finite = abs(tnear) < inf;
-        auto nonzero = abs(d[0]) > zero;
+        auto long_enough = abs(d[0]) >= least_direction;
         for (int axis = 0; axis < 3; ++axis) {
             finite = mask_and(finite, mask_and(abs(o[axis]) < inf, abs(d[axis]) < inf));
-            nonzero = mask_or(nonzero, abs(d[axis]) > zero);
+            long_enough = mask_or(long_enough, abs(d[axis]) >= least_direction);
         }
-        const auto traceable = mask_and(mask_and(finite, nonzero), tnear <= tfar);
+        const auto traceable = mask_and(mask_and(finite, long_enough), tnear <= tfar);
         const unsigned valid = (1u << count) - 1;
         // Whole vectors: only the stream's last block has lanes past `end`, and they land in
         // the stream's slack.
