@@ -77,11 +77,12 @@ LoadedRays load_rays_with(std::span<const Ray> rays, std::size_t begin, std::siz
         const V tnear = field(kTnearAt), tfar = field(kTfarAt);
         // ray_is_traceable, lane by lane: |x| < inf fails for infinities and NaN.
         auto finite = abs(tnear) < inf;
-        auto long_enough = abs(d[0]) >= least_direction;
         for (int axis = 0; axis < 3; ++axis) {
             finite = mask_and(finite, mask_and(abs(o[axis]) < inf, abs(d[axis]) < inf));
-            long_enough = mask_or(long_enough, abs(d[axis]) >= least_direction);
         }
+        const auto long_enough = mask_or(mask_or(abs(d[0]) >= least_direction,
+                                                 abs(d[1]) >= least_direction),
+                                         abs(d[2]) >= least_direction);
         const auto traceable = mask_and(mask_and(finite, long_enough), tnear <= tfar);
         const unsigned valid = (1u << count) - 1;
         // Whole vectors: only the stream's last block has lanes past `end`, and they land in
