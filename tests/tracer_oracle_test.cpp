@@ -139,6 +139,40 @@ TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
     }
 }
 
+// Small triangles beside a few whose coordinates reach 1e20 to 1e30: the compact records'
+// grid (triangle_grid.h) then spans the large ones, a step of it is far larger than the
+// small ones, which all fall in one cell and share its box, and the splits cannot separate
+// them by their centroids. The answers must stay exact. (A throwaway fuzz of such scenes,
+// 120 of them at 1e3 to 1e38, every split, 1-3 threads and two ISAs, found no difference.)
+TEST(DacrtMixedScales, BothTracersMatchTheOracle) {
+    const FlatScene soup = testing::make_soup(SoupKind::uniform, 500, 4);
+    std::vector<std::array<Vec3, 3>> small;
+    for (const IntersectTriangle& t : soup.intersect) {
+        small.push_back({t.v0, t.v0 + t.e1, t.v0 + t.e2});
+    }
+    struct Case {
+        const char* what;
+        std::vector<std::array<Vec3, 3>> large;
+    };
+    const Case cases[] = {
+        {"a thin triangle 1e30 away",
+         {{Vec3{1e30f, 1e30f, 1e30f}, Vec3{1.00001e30f, 1e30f, 1e30f},
+           Vec3{1e30f, -1e30f, 1e30f}}}},
+        {"a triangle of 1e30 through the small ones",
+         {{Vec3{-1e30f, -1e30f, 0.5f}, Vec3{1e30f, -1e30f, 0.5f}, Vec3{0, 1e30f, 0.5f}}}},
+        {"a floor of 1e20 below them and a wall beside",
+         {{Vec3{-1e20f, -2, -1e20f}, Vec3{1e20f, -2, -1e20f}, Vec3{0, -2, 1e20f}},
+          {Vec3{3, -1e20f, -1e20f}, Vec3{3, 1e20f, -1e20f}, Vec3{3, 0, 1e20f}}}},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::array<Vec3, 3>> tris = small;
+        tris.insert(tris.end(), c.large.begin(), c.large.end());
+        const FlatScene flat = testing::make_flat(tris);
+        const std::vector<Ray> rays = testing::mixed_rays(flat, 2000, 23);
+        expect_both_tracers_match_oracle(flat, rays, rays.size() / 4, c.what);
+    }
+}
+
 // Directions far shorter than unit length: t grows as |d| shrinks, and the filters' slab test,
 // which replaces the components it cannot invert (ray_box.h, kTinyDirection), must still
 // keep every ray whose hit lies in a box. Down to the least traceable direction (2^-100 of
