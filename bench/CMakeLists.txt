@@ -9,6 +9,7 @@ add_executable(glint_bench
     leaf_case.cpp
     machine_ceiling.cpp
     machine_context.cpp
+    paired_options.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
 # The filter and leaf cases measure the private SIMD kernels directly.

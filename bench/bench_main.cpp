@@ -27,6 +27,7 @@
 #include "machine_ceiling.h"
 #include "machine_context.h"
 #include "paired_frames.h"
+#include "paired_options.h"
 #include "per_cpu_frames.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
@@ -445,6 +446,7 @@ void register_all() {
             ->UseRealTime();
     }
     register_machine_ceiling(cores);
+    register_paired_options(cores);
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("serial/") + scene + "/" + to_string(kind);

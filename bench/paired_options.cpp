@@ -1,0 +1,82 @@
+#include "paired_options.h"
+
+#include <benchmark/benchmark.h>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "bench_scenes.h"
+#include "paired_frames.h"
+#include "glint/dacrt.h"
+#include "glint/flat_scene.h"
+
+namespace glint::bench {
+namespace {
+
+// Counters: ms_default and ms_variant (means), and default_speedup, the variant's time over
+// the default's (above 1, the default is faster). Each side flattens into its own scene and
+// keeps its own workspace, as a renderer with either setting would.
+void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind kind,
+                      DacrtOptions variant) {
+    const BenchScene& s = bench_scene(scene_name);
+    const std::vector<Ray>& rays = s.rays(kind);
+    std::vector<Hit> reference(rays.size()), hits(rays.size());
+    trace_dacrt_reference(s.flat, rays, reference);
+    const auto threads = static_cast<int>(state.range(0));
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    struct Side {
+        DacrtOptions options;
+        FlatScene flat;
+        DacrtWorkspace workspace;
+    };
+    Side by_default{DacrtOptions{}, {}, {}}, varied{variant, {}, {}};
+    bool all_identical = true;
+    const auto frame = [&](Side& side) {
+        arena.execute([&] {
+            flatten(s.scene, side.flat);
+            trace_dacrt(side.flat, rays, hits, side.options, side.workspace);
+        });
+    };
+    const auto checked_frame = [&](Side& side) {
+        frame(side);
+        all_identical &= std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) == 0;
+    };
+    for (int i = 0; i < 5; ++i) checked_frame(by_default), checked_frame(varied);  // untimed
+    const PairedSeconds seconds =
+        time_pairs(state, [&] { frame(varied); }, [&] { frame(by_default); });
+    if (!all_identical) {
+        state.SkipWithError("hits differ from the serial reference");
+        return;
+    }
+    set_pair_counters(state, seconds, "ms_variant", "ms_default", "default_speedup");
+    state.counters["threads"] = threads;
+}
+
+}  // namespace
+
+void register_paired_options(int cores) {
+    DacrtOptions serial_root;
+    serial_root.parallel_split_min_rays = std::numeric_limits<std::size_t>::max();
+    for (const char* scene : {"dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
+        for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
+            const std::string name = std::string("serial-root/") + scene + "/" + to_string(kind);
+            benchmark::RegisterBenchmark(name.c_str(), BM_PairedOptions, std::string(scene), kind,
+                                         serial_root)
+                ->DenseRange(2, std::max(cores, 2))
+                ->ArgName("threads")
+                ->Unit(benchmark::kMillisecond)
+                ->UseManualTime()
+                ->MinTime(0.5);
+        }
+    }
+}
+
+}  // namespace glint::bench
