@@ -59,9 +59,9 @@ void BM_SerialReference(benchmark::State& state, std::string scene_name, RayKind
 // Task-parallel DACRT at a thread limit: flatten + trace per iteration.
 void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, DacrtOptions options) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> hits(rays.size()), reference(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);  // untimed: the answers must not change
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     const auto threads = static_cast<int>(state.range(0));
     // TBB caps its workers at the core count unless told otherwise: above it, a global
     // control (held for the whole case, as glint's main holds one) makes the arena real.
@@ -83,7 +83,7 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
         frame();
         benchmark::DoNotOptimize(hits.data());
     }
-    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+    if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
     }
     state.counters["threads"] = threads;
@@ -96,9 +96,9 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
 // frames each have their own arena, scene copy and workspace.
 void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind kind) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> hits(rays.size()), reference(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     const auto threads = static_cast<int>(state.range(0));
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     static_cast<std::size_t>(threads));
@@ -117,7 +117,7 @@ void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind ki
     };
     for (int i = 0; i < 5; ++i) frame(one), frame(many);  // untimed warm-up, as in BM_Dacrt
     time_frame_pairs(state, [&] { frame(one); }, [&] { frame(many); });
-    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+    if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
     }
     state.counters["threads"] = threads;
@@ -127,9 +127,9 @@ void BM_DacrtSpeedup(benchmark::State& state, std::string scene_name, RayKind ki
 // which CPU a 1-thread frame runs on can move the speedup as much as the tracer does.
 void BM_DacrtCpus(benchmark::State& state, std::string scene_name, RayKind kind) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> hits(rays.size()), reference(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     tbb::task_arena one(1);  // runs on the calling thread
     FlatScene flat;
@@ -142,7 +142,7 @@ void BM_DacrtCpus(benchmark::State& state, std::string scene_name, RayKind kind)
     };
     for (int i = 0; i < 5; ++i) frame();  // untimed warm-up, as in BM_Dacrt
     time_frames_per_cpu(state, frame);
-    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+    if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
     }
 }
@@ -154,9 +154,9 @@ void BM_DacrtIsa(benchmark::State& state, std::string scene_name, RayKind kind, 
         return;
     }
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> hits(rays.size()), reference(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     DacrtOptions options;
     options.isa = isa;
     DacrtWorkspace workspace;
@@ -166,7 +166,7 @@ void BM_DacrtIsa(benchmark::State& state, std::string scene_name, RayKind kind, 
         arena.execute([&] { trace_dacrt(s.flat, rays, hits, options, workspace); });
         benchmark::DoNotOptimize(hits.data());
     }
-    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+    if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
     }
     state.counters["rays_per_s"] = benchmark::Counter(
@@ -232,9 +232,9 @@ void BM_Embree(benchmark::State& state, std::string scene_name, RayKind kind, Em
 void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind kind,
                       EmbreeMode mode) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> reference(rays.size()), hits(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     const auto threads = static_cast<int>(state.range(0));
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     static_cast<std::size_t>(threads));
@@ -261,12 +261,12 @@ void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind k
     };
     for (int i = 0; i < 5; ++i) embree_frame(), glint_frame();  // untimed, as in BM_Dacrt
     const PairedSeconds seconds = time_pairs(state, embree_frame, glint_frame);
-    if (std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) != 0) {
+    if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
         return;
     }
     set_pair_counters(state, seconds, "ms_embree", "ms_glint", "glint_speedup");
-    state.counters["same_prim_as_glint"] = agreement(embree_hits, reference);
+    state.counters["same_prim_as_glint"] = agreement(embree_hits, checked.reference);
     state.counters["threads"] = threads;
 }
 

@@ -1,5 +1,6 @@
 #include "bench_scenes.h"
 
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -41,6 +42,16 @@ const BenchScene& bench_scene(const std::string& name) {
         slot = std::move(s);
     }
     return *slot;
+}
+
+CheckedRays::CheckedRays(const BenchScene& scene, RayKind kind)
+    : rays(scene.rays(kind)), reference(rays.size()) {
+    trace_dacrt_reference(scene.flat, rays, reference);
+}
+
+bool CheckedRays::match(std::span<const Hit> hits) const {
+    return hits.size() == reference.size() &&
+           std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) == 0;
 }
 
 }  // namespace glint::bench

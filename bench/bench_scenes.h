@@ -1,6 +1,7 @@
 #pragma once
 // Scenes and rays for the benchmarks, loaded once per process and shared by every case.
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,17 @@ struct BenchScene {
 
 /// "default" or "dragon-room:N"; cached. Throws if the dragons are not fetched.
 const BenchScene& bench_scene(const std::string& name);
+
+/// A case's rays and their hits by the serial reference, traced once before any timing:
+/// every case that times Glint's tracer checks its last frame's hits against them, so that
+/// no number comes from a build whose answers changed.
+struct CheckedRays {
+    CheckedRays(const BenchScene& scene, RayKind kind);
+    /// Whether `hits` are the reference's, bit for bit.
+    bool match(std::span<const Hit> hits) const;
+
+    const std::vector<Ray>& rays;
+    std::vector<Hit> reference;
+};
 
 }  // namespace glint::bench

@@ -6,7 +6,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -25,9 +24,9 @@ namespace {
 void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind kind,
                       DacrtOptions variant) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> reference(rays.size()), hits(rays.size());
-    trace_dacrt_reference(s.flat, rays, reference);
+    const CheckedRays checked(s, kind);  // untimed: the answers must not change
+    const std::vector<Ray>& rays = checked.rays;
+    std::vector<Hit> hits(rays.size());
     const auto threads = static_cast<int>(state.range(0));
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     static_cast<std::size_t>(threads));
@@ -47,7 +46,7 @@ void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind k
     };
     const auto checked_frame = [&](Side& side) {
         frame(side);
-        all_identical &= std::memcmp(hits.data(), reference.data(), hits.size() * sizeof(Hit)) == 0;
+        all_identical &= checked.match(hits);
     };
     for (int i = 0; i < 5; ++i) checked_frame(by_default), checked_frame(varied);  // untimed
     const PairedSeconds seconds =
