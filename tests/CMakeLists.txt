@@ -1,8 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(glint_test_support STATIC test_support.cpp)
+add_library(glint_test_support STATIC test_support.cpp kernel_sets.cpp sixteen_lanes_avx2.cpp)
 target_link_libraries(glint_test_support PUBLIC glint::core glint::flags GTest::gtest)
+# The kernel sets (kernel_sets.h), and the tests of the SIMD kernels and the triangle bins,
+# reach the tracer's private headers directly.
+target_include_directories(glint_test_support PUBLIC ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(glint_test_support PRIVATE GLINT_EXE="$<TARGET_FILE:glint>")
 add_dependencies(glint_test_support glint)
 
@@ -24,8 +27,6 @@ add_executable(glint_tests
     side_split_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
-# The SIMD-kernel and triangle-bin tests reach the tracer's private headers directly.
-target_include_directories(glint_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Tests that need the Stanford dragons: a fixture fetches them first (idempotent).

@@ -12,6 +12,8 @@
 #include "glint/dacrt.h"
 #include "glint/oracle.h"
 #include "glint/ray_file.h"
+#include "dacrt_with_kernels.h"
+#include "kernel_sets.h"
 #include "task_sync.h"
 #include "test_support.h"
 
@@ -25,6 +27,16 @@ std::vector<Hit> trace_in_arena(int threads, const FlatScene& flat, const std::v
     std::vector<Hit> hits(rays.size());
     tbb::task_arena arena(threads);
     arena.execute([&] { trace_dacrt(flat, rays, hits, options); });
+    return hits;
+}
+
+// The same with a set of kernels (kernel_sets.h) in place of options.isa's.
+std::vector<Hit> trace_in_arena(int threads, const FlatScene& flat, const std::vector<Ray>& rays,
+                                const DacrtOptions& options, const simd::Kernels& kernels) {
+    std::vector<Hit> hits(rays.size());
+    DacrtWorkspace workspace;
+    tbb::task_arena arena(threads);
+    arena.execute([&] { trace_dacrt_with(flat, rays, hits, options, workspace, kernels); });
     return hits;
 }
 
@@ -52,13 +64,12 @@ TEST_P(ParallelSoups, EqualsOracleForEveryThreadCount) {
     const auto rays = testing::mixed_rays(flat, 6000, 23);
     std::vector<Hit> expected(rays.size());
     trace_oracle(flat, rays, expected);
-    for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
-        if (!isa_supported(isa)) continue;
+    for (const testing::KernelSet& set : testing::kernel_sets()) {
         for (int threads : {1, 2, 3, 8, 17}) {
-            for (DacrtOptions options : {DacrtOptions{}, eager_spawning(), in_place()}) {
-                options.isa = isa;
-                EXPECT_TRUE(testing::hits_identical(expected, trace_in_arena(threads, flat, rays, options)))
-                    << to_string(isa) << ", " << threads << " threads, min work "
+            for (const DacrtOptions& options : {DacrtOptions{}, eager_spawning(), in_place()}) {
+                EXPECT_TRUE(testing::hits_identical(
+                    expected, trace_in_arena(threads, flat, rays, options, set.kernels)))
+                    << set.name << ", " << threads << " threads, min work "
                     << options.parallel_min_work << ", copy factor "
                     << options.serial_copy_factor;
             }

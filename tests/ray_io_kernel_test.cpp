@@ -1,5 +1,5 @@
-// Every ISA's per-ray passes at the ends of a trace (simd/ray_io_kernel.h) against the
-// scalar statements they replace, bit for bit:
+// Every kernel set's per-ray passes at the ends of a trace (simd/ray_io_kernel.h; the sets:
+// kernel_sets.h) against the scalar statements they replace, bit for bit:
 //  - load_rays against store_ray and the key (tfar, miss), and its bounds on tnear against
 //    those of the traceable rays, for every kind of untraceable ray, every tail length of
 //    every width and a chunk that does not start at ray 0; the records before the chunk
@@ -17,13 +17,12 @@
 #include <vector>
 
 #include "glint/moller_trumbore.h"
+#include "kernel_sets.h"
 #include "simd/kernels.h"
 #include "test_support.h"
 
 namespace glint {
 namespace {
-
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512};
 
 std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
 
@@ -58,11 +57,9 @@ std::vector<Ray> with_edge_cases(std::vector<Ray> rays) {
 
 TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
     const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 20, 4);
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
-        const simd::LoadRaysKernel load_rays = simd::kernels(isa).load_rays;
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
+        const simd::LoadRaysKernel load_rays = set.kernels.load_rays;
         for (std::size_t begin : {std::size_t{0}, simd::kMaxLanes, 3 * simd::kMaxLanes}) {
             for (std::size_t count = 0; count <= 40; ++count) {
                 const std::size_t end = begin + count;
@@ -78,7 +75,7 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
                 const simd::LoadedRays loaded =
                     load_rays(rays, begin, end, centre, out, keys.data());
 
-                const std::string where = std::string(to_string(isa)) + ", rays [" +
+                const std::string where = set.name + ", rays [" +
                                           std::to_string(begin) + ", " + std::to_string(end) + ")";
                 simd::RayStreamStorage expected_storage;
                 const simd::RayStream expected = expected_storage.view(end);
@@ -114,16 +111,14 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
             }
         }
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
     const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 60, 9);
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
-        const simd::FinishHitsKernel finish_hits = simd::kernels(isa).finish_hits;
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
+        const simd::FinishHitsKernel finish_hits = set.kernels.finish_hits;
         std::size_t ray_count = 0, hit_count = 0;
         for (std::size_t begin : {std::size_t{0}, std::size_t{5}}) {
             for (std::size_t count = 0; count <= 40; ++count) {
@@ -155,7 +150,7 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
                           0u)
                     << "every winner is a hit of the whole test";
 
-                const std::string where = std::string(to_string(isa)) + ", rays [" +
+                const std::string where = set.name + ", rays [" +
                                           std::to_string(begin) + ", " + std::to_string(end) + ")";
                 for (std::size_t i = 0; i < end; ++i) {
                     const Hit want = i < begin ? Hit{7, 7.0f, 7.0f, 7.0f} : expected[i];
@@ -167,9 +162,9 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
             }
         }
         // Half the edge cases cannot hit; a quarter of all rays hitting leaves enough to test.
-        EXPECT_GT(hit_count, ray_count / 4) << to_string(isa) << ": too few rays hit to test";
+        EXPECT_GT(hit_count, ray_count / 4) << set.name << ": too few rays hit to test";
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
@@ -191,10 +186,8 @@ TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
     intersect_moller_trumbore(near.origin, near.direction, near.tnear, flat.intersect[0], 0,
                               near_hit);
     const std::vector<Ray> rays = {near, far, near};
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
         std::vector<std::atomic<std::uint64_t>> keys(rays.size());
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const bool hit = i == 1 || near_hit.is_hit();
@@ -203,14 +196,14 @@ TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
         }
         std::vector<Hit> hits(rays.size());
         std::vector<std::uint32_t> redo(rays.size());
-        ASSERT_EQ(simd::kernels(isa).finish_hits(rays, 0, rays.size(), keys.data(),
+        ASSERT_EQ(set.kernels.finish_hits(rays, 0, rays.size(), keys.data(),
                                                  flat.intersect.data(), hits.data(),
                                                  redo.data()),
                   1u)
-            << to_string(isa);
-        EXPECT_EQ(redo[0], 1u) << to_string(isa);
+            << set.name;
+        EXPECT_EQ(redo[0], 1u) << set.name;
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 }  // namespace

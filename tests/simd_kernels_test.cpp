@@ -1,4 +1,5 @@
-// Every ISA's kernels against the scalar statements they implement, bit for bit:
+// Every kernel set's kernels (kernel_sets.h: every ISA the CPU has, and 16 lanes on pairs of
+// AVX2 vectors) against the scalar statements they implement, bit for bit:
 //  - the leaf, with the rays in the lanes and with the triangles in the lanes, against
 //    moller_trumbore_candidate (the test without its hit point check, which the trace
 //    makes on each ray's final winner) over every pair, for every number of rays
@@ -23,13 +24,12 @@
 
 #include "glint/moller_trumbore.h"
 #include "glint/ray_box.h"
+#include "kernel_sets.h"
 #include "simd/kernels.h"
 #include "test_support.h"
 
 namespace glint {
 namespace {
-
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512};
 
 simd::RayStream stream_of(std::span<const Ray> rays, simd::RayStreamStorage& storage) {
     const simd::RayStream s = storage.view(rays.size());
@@ -116,12 +116,11 @@ void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& f
     expect_leaf_matches_scalar_test(kernel, flat, rays, rng, where);
 }
 
-// Both orientations of an ISA's leaf kernel, with the name a failure reports.
-std::array<std::pair<std::string, simd::LeafKernel>, 2> leaf_kernels(Isa isa) {
-    const simd::Kernels kernels = simd::kernels(isa);
-    const std::string name(to_string(isa));
-    return {{{name + ", rays in the lanes", kernels.leaf},
-             {name + ", triangles in the lanes", kernels.leaf_triangle_lanes}}};
+// Both orientations of a set's leaf kernel, with the name a failure reports.
+std::array<std::pair<std::string, simd::LeafKernel>, 2> leaf_kernels(
+    const testing::KernelSet& set) {
+    return {{{set.name + ", rays in the lanes", set.kernels.leaf},
+             {set.name + ", triangles in the lanes", set.kernels.leaf_triangle_lanes}}};
 }
 
 TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
@@ -135,17 +134,15 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
                                3 * simd::kLeafBatch + 5}) {
         counts.push_back(count);
     }
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
         for (std::size_t count : counts) {
             FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
             // An exact duplicate: the tie rule.
             if (count > 2) flat.intersect[1] = flat.intersect[0];
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
                 for (const bool one_start : {false, true}) {
-                    for (const auto& [name, kernel] : leaf_kernels(isa)) {
+                    for (const auto& [name, kernel] : leaf_kernels(set)) {
                         const std::string where = name + ", " + std::to_string(count) +
                                                   " triangles" +
                                                   (one_start ? ", one start" : ", own starts");
@@ -157,7 +154,7 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
             }
         }
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 // Random rays seldom give the test's exact edge cases: det, u, v, u + v - det or t exactly
@@ -194,16 +191,14 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTestOnExactEdgeCases) {
         }
     }
     std::mt19937 rng(79);
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
-        for (const auto& [name, kernel] : leaf_kernels(isa)) {
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
+        for (const auto& [name, kernel] : leaf_kernels(set)) {
             expect_leaf_matches_scalar_test(kernel, flat, rays, rng, name);
             if (::testing::Test::HasFatalFailure()) return;
         }
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 // Random boxes, some around the rays' origins and some flat or far away.
@@ -266,14 +261,14 @@ void expect_partitioned(const simd::RayStream& stream, const simd::RayStream& al
 
 // The two passes of a split in chunks (of 48 rays, placed last chunk first) give the
 // one-pass split's near and far streams, `near` and `far`, bit for bit, and its counts.
-void expect_split_in_chunks_alike(const simd::Kernels& k, Isa isa, std::span<const Ray> rays,
+void expect_split_in_chunks_alike(const simd::Kernels& k, std::span<const Ray> rays,
                                   std::size_t n, float floor, const Aabb& near_box,
                                   const Aabb& far_box, const simd::RayStream& near,
                                   const simd::RayStream& far, const simd::SplitResult& split,
                                   const std::string& where) {
     constexpr std::size_t kChunk = 48;
     const std::size_t chunks = (n + kChunk - 1) / kChunk;
-    const std::size_t words = kChunk / static_cast<std::size_t>(isa_lanes(isa));
+    const std::size_t words = kChunk / k.lanes;
     simd::RayStreamStorage storage, near_storage, far_storage;
     const simd::RayStream stream = stream_of(rays, storage).first(n);
     const simd::RayStream near_out = near_storage.view(n), far_out = far_storage.view(n);
@@ -310,11 +305,9 @@ void expect_split_in_chunks_alike(const simd::Kernels& k, Isa isa, std::span<con
 TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
     std::mt19937 rng(5);
     const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 50, 3);
-    int isas_tested = 0;
-    for (Isa isa : kIsas) {
-        if (!isa_supported(isa)) continue;
-        ++isas_tested;
-        const simd::Kernels k = simd::kernels(isa);
+    const std::vector<testing::KernelSet> sets = testing::kernel_sets();
+    for (const testing::KernelSet& set : sets) {
+        const simd::Kernels& k = set.kernels;
         // Every size to past four blocks of the widest ISA, then a few of many chunks.
         std::vector<std::size_t> sizes(71);
         std::iota(sizes.begin(), sizes.end(), std::size_t{0});
@@ -330,7 +323,7 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             const simd::RayStream stream_for_split = stream_of(rays, split_storage).first(n);
             const simd::RayStream stream = stream_of(rays, storage).first(n);
             const simd::RayStream all = stream_of(rays, storage);  // the same arrays, to n + 8
-            const std::string where = std::string(to_string(isa)) + ", n " + std::to_string(n);
+            const std::string where = set.name + ", n " + std::to_string(n);
 
             // The floor of the rays' starts, or below it (a filter may start from any floor).
             const float floor = starts_of(std::span(rays).first(n)).floor - float(n % 3) * 0.5f;
@@ -350,11 +343,11 @@ TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {
             for (std::size_t j = 0; j < far.ids.size(); ++j) {
                 ASSERT_EQ(copied.ray_id(j), far.ids[j]) << where << ", split far";
             }
-            expect_split_in_chunks_alike(k, isa, rays, n, floor, box, far_box, stream_for_split,
+            expect_split_in_chunks_alike(k, rays, n, floor, box, far_box, stream_for_split,
                                          copied, split, where);
         }
     }
-    EXPECT_GE(isas_tested, 2);
+    EXPECT_GE(sets.size(), 2u);
 }
 
 TEST(SimdKernels, IsaNamesRoundTrip) {

@@ -1,8 +1,10 @@
 #include "test_support.h"
 
+#include "dacrt_with_kernels.h"
 #include "glint/camera_rays.h"
 #include "glint/dacrt.h"
 #include "glint/oracle.h"
+#include "kernel_sets.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -190,7 +192,12 @@ void expect_dacrt_equals_oracle(const FlatScene& flat, const std::vector<Ray>& r
     std::vector<Hit> expected(rays.size()), actual(rays.size());
     trace_oracle(flat, rays, expected);
     trace_dacrt_reference(flat, rays, actual);
-    EXPECT_TRUE(testing::hits_identical(expected, actual));
+    EXPECT_TRUE(testing::hits_identical(expected, actual)) << "the serial reference";
+    for (const KernelSet& set : kernel_sets()) {
+        DacrtWorkspace workspace;
+        trace_dacrt_with(flat, rays, actual, {}, workspace, set.kernels);
+        EXPECT_TRUE(testing::hits_identical(expected, actual)) << "trace_dacrt, " << set.name;
+    }
     std::size_t hits = 0;
     for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
     EXPECT_GE(hits, min_hits);

@@ -45,9 +45,10 @@ std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint
 FlatScene flat_of(const Scene& scene);
 FlatScene flat_of(const Scene&& scene) = delete;  // the FlatScene refers to the scene
 
-/// The DACRT reference equals the oracle bit for bit on the scene's camera rays (at 256x144),
-/// their reflection and diffuse rays, and random rays from inside the room; every camera and
-/// random ray hits (the room is closed).
+/// The DACRT reference, and the parallel tracer with every kernel set (kernel_sets.h), equal
+/// the oracle bit for bit on the scene's camera rays (at 256x144), their reflection and
+/// diffuse rays, and random rays from inside the room; every camera and random ray hits (the
+/// room is closed).
 void expect_scene_matches_oracle(const Scene& scene);
 
 /// A fresh empty folder under the test temp dir.

@@ -10,9 +10,10 @@
 #include <string>
 #include <tuple>
 
+#include "dacrt_with_kernels.h"
 #include "glint/dacrt.h"
-#include "glint/isa.h"
 #include "glint/oracle.h"
+#include "kernel_sets.h"
 #include "test_support.h"
 
 namespace glint {
@@ -86,8 +87,9 @@ TEST(DacrtDegenerate, NoRaysAndOneTriangle) {
                  std::invalid_argument);
 }
 
-// The serial reference and the parallel tracer at every ISA the CPU has give the oracle's
-// hits, of which there are more than `min_hits` (so that the case tests hits, not misses).
+// The serial reference and the parallel tracer with every kernel set (kernel_sets.h: every
+// ISA the CPU has, and 16 lanes on AVX2) give the oracle's hits, of which there are more
+// than `min_hits` (so that the case tests hits, not misses).
 void expect_both_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
                                       std::size_t min_hits, const std::string& where) {
     std::vector<Hit> expected(rays.size()), actual(rays.size());
@@ -97,12 +99,10 @@ void expect_both_tracers_match_oracle(const FlatScene& flat, std::span<const Ray
     EXPECT_GT(hits, min_hits) << where;
     trace_dacrt_reference(flat, rays, actual);
     EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
-    for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
-        if (!isa_supported(isa)) continue;
-        DacrtOptions options;
-        options.isa = isa;
-        trace_dacrt(flat, rays, actual, options);
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", " << to_string(isa);
+    for (const testing::KernelSet& set : testing::kernel_sets()) {
+        DacrtWorkspace workspace;
+        trace_dacrt_with(flat, rays, actual, {}, workspace, set.kernels);
+        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", " << set.name;
     }
 }
 

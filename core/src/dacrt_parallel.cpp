@@ -48,6 +48,7 @@
 #include "glint/dacrt.h"
 #include "glint/ray_box.h"
 #include "dacrt_split.h"
+#include "dacrt_with_kernels.h"
 #include "hit_key.h"
 #include "simd/kernels.h"
 #include "task_sync.h"
@@ -223,7 +224,7 @@ public:
           options_(options),
           kernels_(kernels),
           starts_(starts),
-          isa_lanes_(static_cast<std::size_t>(isa_lanes(options.isa))),
+          lanes_(kernels.lanes),
           keys_(keys),
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles,
                     chunked_split_depth()),
@@ -377,7 +378,7 @@ private:
                                       std::vector<std::uint32_t>& sides) const {
         static_assert(kSplitChunk % simd::kMaxLanes == 0, "a chunk starts a block");
         const std::size_t chunks = (rays.size + kSplitChunk - 1) / kSplitChunk;
-        const std::size_t words_per_chunk = kSplitChunk / isa_lanes_;
+        const std::size_t words_per_chunk = kSplitChunk / lanes_;
         if (sides.size() < chunks * words_per_chunk) sides.resize(chunks * words_per_chunk);
         const auto begin = [](std::size_t c) { return c * kSplitChunk; };
         const auto end = [&](std::size_t c) { return std::min(rays.size, begin(c + 1)); };
@@ -408,7 +409,7 @@ private:
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
         return rays * triangles < options_.parallel_min_work &&
                16 * 16 * rays <=
-                   options_.leaf_cost_ratio * isa_lanes_ * isa_lanes_ * log2_triangles;
+                   options_.leaf_cost_ratio * lanes_ * lanes_ * log2_triangles;
     }
 
     /// Whether a leaf of this many rays and triangles wastes fewer lanes with its triangles
@@ -417,7 +418,7 @@ private:
     /// cost have few rays for many triangles (on the full dragon's reflection rays, with
     /// AVX2, the better orientation of each leaf tests 12% fewer blocks).
     bool triangles_in_lanes(std::size_t rays, std::size_t triangles) const {
-        const std::size_t w = isa_lanes_;
+        const std::size_t w = lanes_;
         return rays * ((triangles + w - 1) / w + 1) < (rays + w - 1) / w * triangles;
     }
 
@@ -469,7 +470,7 @@ private:
     const DacrtOptions& options_;
     const simd::Kernels kernels_;
     const simd::RayStarts starts_;
-    const std::size_t isa_lanes_;
+    const std::size_t lanes_;
     std::span<std::atomic<std::uint64_t>> keys_;
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
@@ -502,16 +503,22 @@ DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::s
 
 DacrtStats trace_dacrt(const FlatScene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                        const DacrtOptions& options, DacrtWorkspace& workspace) {
-    if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
-    if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
     if (!isa_supported(options.isa)) {
         throw std::invalid_argument("trace_dacrt: this CPU does not support " +
                                     std::string(to_string(options.isa)));
     }
+    return trace_dacrt_with(scene, rays, hits, options, workspace,
+                            simd::kernels(resolve_isa(options.isa)));
+}
+
+DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
+                            std::span<Hit> hits, const DacrtOptions& options,
+                            DacrtWorkspace& workspace, const simd::Kernels& kernels) {
+    if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
+    if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
     // The root's triangles and bounds first: the rays are counted against its centre.
-    const simd::Kernels kernels = simd::kernels(resolve_isa(options.isa));
     const NodeBounds root_bounds =
         copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
     const Vec3 root_centre = simd::ordering_centre(scene.grid.world_box(root_bounds.box));

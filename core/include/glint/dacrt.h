@@ -19,6 +19,10 @@
 
 namespace glint {
 
+namespace simd {
+struct Kernels;  // the tracer's SIMD kernels, internal to core (core/src/simd/kernels.h)
+}
+
 /// How trace_dacrt splits a node's triangles.
 enum class DacrtSplit {
     /// The thesis: std::nth_element at the median centroid of the longest axis.
@@ -140,8 +144,10 @@ public:
     struct Buffers;  // opaque: defined with the tracer, which alone uses them
 
 private:
-    friend DacrtStats trace_dacrt(const FlatScene&, std::span<const Ray>, std::span<Hit>,
-                                  const DacrtOptions&, DacrtWorkspace&);
+    // The tracer's entry for a given set of kernels (core/src/dacrt_with_kernels.h).
+    friend DacrtStats trace_dacrt_with(const FlatScene&, std::span<const Ray>, std::span<Hit>,
+                                       const DacrtOptions&, DacrtWorkspace&,
+                                       const simd::Kernels&);
     std::unique_ptr<Buffers> buffers_;
 };
 

@@ -154,6 +154,9 @@ using FinishHitsKernel = std::size_t (*)(std::span<const Ray> rays, std::size_t 
                                          std::uint32_t* redo);
 
 struct Kernels {
+    /// The vector width the ray kernels below were written for (V::kWidth): the lanes a
+    /// split's side words hold, and what the tracer's leaf rules weigh.
+    std::size_t lanes;
     PartitionKernel partition;
     SplitKernel split;
     SplitSidesKernel split_sides;

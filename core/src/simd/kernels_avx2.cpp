@@ -16,7 +16,8 @@
 namespace glint::simd {
 
 Kernels kernels_avx2() {
-    return {.partition = partition_rays_with<VFloat8>,
+    return {.lanes = VFloat8::kWidth,
+            .partition = partition_rays_with<VFloat8>,
             .split = split_rays_with<VFloat8>,
             .split_sides = split_sides_with<VFloat8>,
             .split_place = split_place_with<VFloat8>,

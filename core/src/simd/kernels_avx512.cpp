@@ -21,7 +21,8 @@
 namespace glint::simd {
 
 Kernels kernels_avx512() {
-    return {.partition = partition_rays_with<VFloat16>,
+    return {.lanes = VFloat16::kWidth,
+            .partition = partition_rays_with<VFloat16>,
             .split = split_rays_with<VFloat16>,
             .split_sides = split_sides_with<VFloat16>,
             .split_place = split_place_with<VFloat16>,

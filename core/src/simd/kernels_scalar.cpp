@@ -7,7 +7,8 @@
 namespace glint::simd {
 
 Kernels kernels_scalar() {
-    return {.partition = partition_rays_with<VFloat1>,
+    return {.lanes = VFloat1::kWidth,
+            .partition = partition_rays_with<VFloat1>,
             .split = split_rays_with<VFloat1>,
             .split_sides = split_sides_with<VFloat1>,
             .split_place = split_place_with<VFloat1>,

@@ -16,7 +16,8 @@
 namespace glint::simd {
 
 Kernels kernels_sse4() {
-    return {.partition = partition_rays_with<VFloat4>,
+    return {.lanes = VFloat4::kWidth,
+            .partition = partition_rays_with<VFloat4>,
             .split = split_rays_with<VFloat4>,
             .split_sides = split_sides_with<VFloat4>,
             .split_place = split_place_with<VFloat4>,
