@@ -10,9 +10,10 @@ add_executable(glint_bench
     machine_ceiling.cpp
     machine_context.cpp
     paired_options.cpp
+    triangle_passes.cpp
 )
 target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::benchmark)
-# The filter and leaf cases measure the private SIMD kernels directly.
+# The filter, leaf and triangle-pass cases measure the tracer's private kernels directly.
 target_include_directories(glint_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 if(embree_FOUND)
     target_sources(glint_bench PRIVATE embree_peer.cpp)

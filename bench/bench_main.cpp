@@ -28,6 +28,7 @@
 #include "machine_context.h"
 #include "paired_frames.h"
 #include "paired_options.h"
+#include "triangle_passes.h"
 #include "per_cpu_frames.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
@@ -70,10 +71,11 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
     tbb::task_arena arena(threads);
     FlatScene flat;
     DacrtWorkspace workspace;  // kept across frames, as the renderer does
+    DacrtStats stats;
     const auto frame = [&] {
         arena.execute([&] {
             flatten(s.scene, flat);
-            trace_dacrt(flat, rays, hits, options, workspace);
+            stats = trace_dacrt(flat, rays, hits, options, workspace);
         });
     };
     // Untimed warm-up frames: first-touch page faults, the workspace's pools reaching their
@@ -90,6 +92,9 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
     state.counters["rays"] = static_cast<double>(rays.size());
     state.counters["rays_per_s"] = benchmark::Counter(
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
+    // How many times the frame's splits read the scene's triangles (the last frame's).
+    state.counters["triangle_levels"] = static_cast<double>(stats.triangles_split) /
+                                        static_cast<double>(flat.triangles.size());
 }
 
 // The thread scaling of a frame, paired (paired_frames.h): the 1-thread and the N-thread
@@ -447,6 +452,7 @@ void register_all() {
     }
     register_machine_ceiling(cores);
     register_paired_options(cores);
+    register_triangle_passes();
     for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("serial/") + scene + "/" + to_string(kind);
