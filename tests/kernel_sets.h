@@ -18,7 +18,7 @@ struct KernelSet {
     simd::Kernels kernels;
 };
 
-/// The kernel sets above, narrowest first.
+/// The kernel sets above: the ISAs', narrowest first, then the pairs.
 std::vector<KernelSet> kernel_sets();
 
 /// The 16-lane kernels on pairs of AVX2 vectors; call only where the CPU has AVX2.
