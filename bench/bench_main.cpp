@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "bench_scenes.h"
+#include "case_threads.h"
 #if GLINT_HAVE_EMBREE
 #include "embree_peer.h"
 #endif
@@ -63,17 +64,12 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
     const CheckedRays checked(s, kind);  // untimed: the answers must not change
     const std::vector<Ray>& rays = checked.rays;
     std::vector<Hit> hits(rays.size());
-    const auto threads = static_cast<int>(state.range(0));
-    // TBB caps its workers at the core count unless told otherwise: above it, a global
-    // control (held for the whole case, as glint's main holds one) makes the arena real.
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                    static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
+    CaseThreads threads(static_cast<int>(state.range(0)));
     FlatScene flat;
     DacrtWorkspace workspace;  // kept across frames, as the renderer does
     DacrtStats stats;
     const auto frame = [&] {
-        arena.execute([&] {
+        threads.run([&] {
             flatten(s.scene, flat);
             stats = trace_dacrt(flat, rays, hits, options, workspace);
         });
@@ -88,7 +84,7 @@ void BM_Dacrt(benchmark::State& state, std::string scene_name, RayKind kind, Dac
     if (!checked.match(hits)) {
         state.SkipWithError("hits differ from the serial reference");
     }
-    state.counters["threads"] = threads;
+    state.counters["threads"] = threads.count();
     state.counters["rays"] = static_cast<double>(rays.size());
     state.counters["rays_per_s"] = benchmark::Counter(
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
@@ -181,14 +177,11 @@ void BM_DacrtIsa(benchmark::State& state, std::string scene_name, RayKind kind, 
 // Flattening alone: the part of a frame that does not depend on rays.
 void BM_Flatten(benchmark::State& state, std::string scene_name) {
     const BenchScene& s = bench_scene(scene_name);
-    const auto threads = static_cast<int>(state.range(0));
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                    static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
+    CaseThreads threads(static_cast<int>(state.range(0)));
     FlatScene flat;
-    arena.execute([&] { flatten(s.scene, flat); });  // untimed warm-up: first-touch page faults
+    threads.run([&] { flatten(s.scene, flat); });  // untimed warm-up: first-touch page faults
     for (auto _ : state) {
-        arena.execute([&] { flatten(s.scene, flat); });
+        threads.run([&] { flatten(s.scene, flat); });
         benchmark::DoNotOptimize(flat.intersect.data());
     }
     state.counters["triangles"] = static_cast<double>(flat.size());
@@ -202,29 +195,27 @@ enum class EmbreeMode { rebuild_low, refit, static_medium };
 
 void BM_Embree(benchmark::State& state, std::string scene_name, RayKind kind, EmbreeMode mode) {
     const BenchScene& s = bench_scene(scene_name);
-    const std::vector<Ray>& rays = s.rays(kind);
-    std::vector<Hit> reference(rays.size());
-    trace_dacrt(s.flat, rays, reference);
-    const auto threads = static_cast<int>(state.range(0));
-    tbb::task_arena arena(threads);
+    const CheckedRays checked(s, kind);  // the hits Embree's are compared with
+    const std::vector<Ray>& rays = checked.rays;
+    CaseThreads threads(static_cast<int>(state.range(0)));
     std::vector<RTCRayHit> hits;
     std::unique_ptr<EmbreeScene> embree;
-    arena.execute([&] {
+    threads.run([&] {
         embree = std::make_unique<EmbreeScene>(
             s.flat, mode == EmbreeMode::static_medium ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_LOW,
             mode == EmbreeMode::refit);
         embree->trace(rays, hits);  // untimed warm-up
     });
     for (auto _ : state) {
-        arena.execute([&] {
+        threads.run([&] {
             if (mode != EmbreeMode::static_medium) embree->update(s.flat);
             embree->trace(rays, hits);
         });
         benchmark::DoNotOptimize(hits.data());
     }
-    state.counters["threads"] = threads;
+    state.counters["threads"] = threads.count();
     state.counters["rays"] = static_cast<double>(rays.size());
-    state.counters["same_prim_as_glint"] = agreement(hits, reference);
+    state.counters["same_prim_as_glint"] = agreement(hits, checked.reference);
     state.counters["rays_per_s"] = benchmark::Counter(
         static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -240,26 +231,23 @@ void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind k
     const CheckedRays checked(s, kind);  // untimed: the answers must not change
     const std::vector<Ray>& rays = checked.rays;
     std::vector<Hit> hits(rays.size());
-    const auto threads = static_cast<int>(state.range(0));
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                    static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
+    CaseThreads threads(static_cast<int>(state.range(0)));
     std::vector<RTCRayHit> embree_hits;
     std::unique_ptr<EmbreeScene> embree;
-    arena.execute([&] {
+    threads.run([&] {
         embree = std::make_unique<EmbreeScene>(s.flat, RTC_BUILD_QUALITY_LOW,
                                                mode == EmbreeMode::refit);
     });
     FlatScene flat;
     DacrtWorkspace workspace;
     const auto embree_frame = [&] {
-        arena.execute([&] {
+        threads.run([&] {
             embree->update(s.flat);
             embree->trace(rays, embree_hits);
         });
     };
     const auto glint_frame = [&] {
-        arena.execute([&] {
+        threads.run([&] {
             flatten(s.scene, flat);
             trace_dacrt(flat, rays, hits, DacrtOptions{}, workspace);
         });
@@ -272,7 +260,7 @@ void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind k
     }
     set_pair_counters(state, seconds, "ms_embree", "ms_glint", "glint_speedup");
     state.counters["same_prim_as_glint"] = agreement(embree_hits, checked.reference);
-    state.counters["threads"] = threads;
+    state.counters["threads"] = threads.count();
 }
 
 void register_embree(const char* scene, RayKind kind, int cores) {

@@ -2,15 +2,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "bench_scenes.h"
+#include "case_threads.h"
 #include "paired_frames.h"
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
@@ -27,10 +25,7 @@ void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind k
     const CheckedRays checked(s, kind);  // untimed: the answers must not change
     const std::vector<Ray>& rays = checked.rays;
     std::vector<Hit> hits(rays.size());
-    const auto threads = static_cast<int>(state.range(0));
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                    static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
+    CaseThreads threads(static_cast<int>(state.range(0)));
     struct Side {
         DacrtOptions options;
         FlatScene flat;
@@ -39,7 +34,7 @@ void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind k
     Side by_default{DacrtOptions{}, {}, {}}, varied{variant, {}, {}};
     bool all_identical = true;
     const auto frame = [&](Side& side) {
-        arena.execute([&] {
+        threads.run([&] {
             flatten(s.scene, side.flat);
             trace_dacrt(side.flat, rays, hits, side.options, side.workspace);
         });
@@ -56,7 +51,7 @@ void BM_PairedOptions(benchmark::State& state, std::string scene_name, RayKind k
         return;
     }
     set_pair_counters(state, seconds, "ms_variant", "ms_default", "default_speedup");
-    state.counters["threads"] = threads;
+    state.counters["threads"] = threads.count();
 }
 
 }  // namespace
