@@ -29,6 +29,10 @@ add_executable(glint_tests
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# scripts/bench-tables, which prints docs/performance.md's tables, on a hand-made JSON.
+add_test(NAME bench_tables COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_tables/check.sh)
+set_tests_properties(bench_tables PROPERTIES LABELS scripts TIMEOUT 60)
+
 # Tests that need the Stanford dragons: a fixture fetches them first (idempotent).
 add_test(NAME fetch_models COMMAND ${PROJECT_SOURCE_DIR}/scripts/fetch-models)
 set_tests_properties(fetch_models PROPERTIES FIXTURES_SETUP dragons TIMEOUT 600)

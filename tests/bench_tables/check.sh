@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# scripts/bench-tables on a hand-made glint_bench JSON (fixture.json): every table line it
+# must print, with the ratios computed from the medians. The fixture also holds a mean that
+# is not the median and an in-turn case (glint-vs-embree-refit/) whose name contains
+# embree-refit/'s, which the main table must not take for Embree's refit frame.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+out="$("$here/../../scripts/bench-tables" "$here/fixture.json")"
+expected=(
+    "Machine: Test CPU, 2 CPUs at 2445 MHz, Glint's ISA avx2 (supported: scalar sse4 avx2);\
+ run of 2026-12-22T00:00:00+00:00"
+    "| dragon-room:1 | 871,426 | 80.0 ms | 40.0 ms | 2.00x | 200.0 ms | 5.00x | 44.0 ms | 16.0 ms |"
+    "| dragon-room:1 | 1 / 2 |"
+    "| avx2 | 600 M | 6.00x | 1.6 G | 8.00x | 14.0 ms | 5.00x |"
+    "| scalar | 100 M | 1.00x | 200 M | 1.00x | 70.0 ms | 1.00x |"
+    "Flattening the full dragon (flatten/) at 1 / 2 threads: 8.00 ms / 5.00 ms"
+    "| dragon-room:1/reflect/threads:2 | 80.0 ms | 42.0 ms | 1.90x |"
+    "| embree-refit/dragon-room:1/reflect/threads:2 | 44.0 ms | 40.0 ms | 1.10x |"
+)
+status=0
+for line in "${expected[@]}"; do
+    if ! grep -qxF -- "$line" <<<"$out"; then
+        echo "bench-tables: missing line: $line" >&2
+        status=1
+    fi
+done
+if [[ $status -ne 0 ]]; then
+    echo "--- bench-tables printed:" >&2
+    echo "$out" >&2
+fi
+exit $status
