@@ -2,8 +2,8 @@
 // What a glint_bench run's JSON says about its machine, beside Google Benchmark's own
 // context (CPU count, clock, caches): the CPU's model name with its family and model
 // numbers, and the SIMD instruction sets Glint finds on it. Results from different hosts
-// are not comparable (docs/performance.md has two), so a JSON file must say which host it
-// came from.
+// are not comparable (docs/performance.md and its history have three), so a JSON file must
+// say which host it came from.
 
 namespace glint::bench {
 

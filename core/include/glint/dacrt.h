@@ -5,8 +5,8 @@
 // bounds (std::nth_element), the rays are filtered against each half's box, and both halves
 // recurse; when few rays or few triangles remain, every pair is tested.
 //
-// trace_dacrt_reference is the serial reference. It partitions an index list of rays in place (each child
-// re-filters the parent's list), visits the nearer child first by the rays' majority
+// trace_dacrt_reference is the serial reference. It partitions an index list of rays in place
+// (each child re-filters the parent's list), visits the nearer child first by the rays' majority
 // direction, and skips a child for a ray whose closest hit is already nearer than the box.
 
 #include <cstddef>
@@ -34,7 +34,7 @@ enum class DacrtSplit {
     /// The midpoint of the longest axis of the centroid box, placed in one pass that also
     /// finds both children's boxes. Its tree is a little worse than binned_sah's (3-4% more
     /// ray-box tests on dragon-room) but each node costs one pass over its triangles
-    /// instead of two, which pays where triangles are many (docs/performance.md).
+    /// instead of two, which pays where triangles are many (docs/performance-history.md).
     midpoint,
 };
 
@@ -50,7 +50,7 @@ struct DacrtOptions {
     /// Splitting such a node all the way down costs about log2(triangles) passes of binning
     /// and partitioning over its triangles, and one triangle's share of a pass costs about
     /// as much as 12 to 24 ray-triangle tests of the 16-lane leaf (measured, see
-    /// docs/performance.md), so testing every pair is cheaper. Narrower ISAs' leaves are
+    /// docs/performance-history.md), so testing every pair is cheaper. Narrower ISAs' leaves are
     /// slower: an ISA of W lanes uses the ratio x (W / 16)^2. Squared, not W / 16: on the
     /// second host (AVX2 on 128-bit units, which take a ymm operation in two halves) W / 16
     /// kept far too many pairs, and the full dragon's frames were 7-15% slower than with
@@ -85,7 +85,7 @@ struct DacrtOptions {
     /// not keep it either), it may instead filter for both children in one pass, as a
     /// spawning split does, copying the far child's rays out; the far child then runs after
     /// the near one, its bounds lowered to the near child's hits. On a 2-core AVX2 host one
-    /// pass took 12-17% off dragon-room:4's reflection frames (docs/performance.md). The
+    /// pass took 12-17% off dragon-room:4's reflection frames (docs/performance-history.md). The
     /// copies a task holds at once are at most this many times the rays it started with
     /// (the trace's at the root, a child's at a spawning split); splits past that filter in
     /// place. So these copies add at most this factor times the memory of the trace's rays

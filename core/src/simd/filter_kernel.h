@@ -92,7 +92,7 @@ struct RayBlock {
     /// (out must have slack past the records written, as every RayStreamStorage has). No
     /// lanes, no stores: coherent streams give many blocks whose rays a filter keeps all or
     /// drops all, and a first-generation EPYC stores a ymm register as two halves, one a
-    /// cycle (docs/performance.md).
+    /// cycle (docs/performance-history.md).
     void store_packed(unsigned lanes, const RayStream& out, std::size_t at) const {
         if (lanes == 0) return;
         for (int k = 0; k < kRayFields; ++k) compress(lanes, f[k]).store(out.fields[k] + at);
