@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # scripts/bench-tables on a hand-made glint_bench JSON (fixture.json): every table line it
-# must print, with the ratios computed from the medians. The fixture also holds a mean that
-# is not the median and an in-turn case (glint-vs-embree-refit/) whose name contains
-# embree-refit/'s, which the main table must not take for Embree's refit frame.
+# must print, with the ratios computed from the medians. Two rows of the fixture must not
+# reach the tables: a mean that is not the median, after it (a reader keeping the last row
+# would take it), and an in-turn case, glint-vs-embree-refit/, whose name contains
+# embree-refit/'s, before that one (a reader matching anywhere in the name would take it).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 out="$("$here/../../scripts/bench-tables" "$here/fixture.json")"
