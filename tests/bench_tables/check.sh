@@ -11,8 +11,8 @@ expected=(
     "Machine: Test CPU, 2 CPUs at 2445 MHz, Glint's ISA avx2 (supported: scalar sse4 avx2);\
  run of 2026-12-22T00:00:00+00:00"
     "| dragon-room:1 | 871,426 | 80.0 ms | 40.0 ms | 2.00x | 200.0 ms | 5.00x | 44.0 ms | 16.0 ms |"
-    "| dragon-room:1 | 1 / 2 |"
-    "| avx2 | 600 M | 6.00x | 1.6 G | 8.00x | 14.0 ms | 5.00x |"
+    "| dragon-room:1 | 1.00 / 2.00 |"
+    "| avx2 | 600 M | 6.00x | 1.60 G | 8.00x | 14.0 ms | 5.00x |"
     "| scalar | 100 M | 1.00x | 200 M | 1.00x | 70.0 ms | 1.00x |"
     "Flattening the full dragon (flatten/) at 1 / 2 threads: 8.00 ms / 5.00 ms"
     "| dragon-room:1/reflect/threads:2 | 80.0 ms | 42.0 ms | 1.90x |"
