@@ -6,6 +6,7 @@ add_executable(glint_bench
     bench_main.cpp
     bench_scenes.cpp
     filter_case.cpp
+    kernel_cases.cpp
     leaf_case.cpp
     machine_ceiling.cpp
     machine_context.cpp
@@ -16,7 +17,7 @@ target_link_libraries(glint_bench PRIVATE glint::core glint::flags benchmark::be
 # The filter, leaf and triangle-pass cases measure the tracer's private kernels directly.
 target_include_directories(glint_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 if(embree_FOUND)
-    target_sources(glint_bench PRIVATE embree_peer.cpp)
+    target_sources(glint_bench PRIVATE embree_cases.cpp embree_peer.cpp)
     target_link_libraries(glint_bench PRIVATE embree)
     target_compile_definitions(glint_bench PRIVATE GLINT_HAVE_EMBREE=1)
 else()

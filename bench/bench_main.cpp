@@ -5,26 +5,27 @@
 //
 // A frame, as timed here, is what the renderer pays each frame: flattening the scene's
 // triangles afresh and tracing every ray.
+//
+// The tracer's own cases are here. The others register from their own files: the kernels
+// alone (kernel_cases.cpp), Embree (embree_cases.cpp), the machine's own frames
+// (machine_ceiling.cpp), default-against-variant pairs (paired_options.cpp) and the
+// triangle passes (triangle_passes.cpp).
 
 #include <benchmark/benchmark.h>
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-#include <algorithm>
-#include <bit>
-#include <chrono>
-#include <cstring>
-#include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "bench_scenes.h"
 #include "case_threads.h"
 #if GLINT_HAVE_EMBREE
-#include "embree_peer.h"
+#include "embree_cases.h"
 #endif
-#include "filter_case.h"
-#include "leaf_case.h"
+#include "kernel_cases.h"
 #include "machine_ceiling.h"
 #include "machine_context.h"
 #include "paired_frames.h"
@@ -34,7 +35,6 @@
 #include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 #include "glint/isa.h"
-#include "simd/kernels.h"
 
 namespace glint::bench {
 namespace {
@@ -187,196 +187,25 @@ void BM_Flatten(benchmark::State& state, std::string scene_name) {
     state.counters["triangles"] = static_cast<double>(flat.size());
 }
 
-#if GLINT_HAVE_EMBREE
-// Embree's frame for a fully dynamic scene: copy the frame's vertices in, rebuild (LOW) or
-// refit the BVH, trace. With rebuild = false and MEDIUM quality: trace alone on a BVH built
-// once (the static bound).
-enum class EmbreeMode { rebuild_low, refit, static_medium };
-
-void BM_Embree(benchmark::State& state, std::string scene_name, RayKind kind, EmbreeMode mode) {
-    const BenchScene& s = bench_scene(scene_name);
-    const CheckedRays checked(s, kind);  // the hits Embree's are compared with
-    const std::vector<Ray>& rays = checked.rays;
-    CaseThreads threads(static_cast<int>(state.range(0)));
-    std::vector<RTCRayHit> hits;
-    std::unique_ptr<EmbreeScene> embree;
-    threads.run([&] {
-        embree = std::make_unique<EmbreeScene>(
-            s.flat, mode == EmbreeMode::static_medium ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_LOW,
-            mode == EmbreeMode::refit);
-        embree->trace(rays, hits);  // untimed warm-up
-    });
-    for (auto _ : state) {
-        threads.run([&] {
-            if (mode != EmbreeMode::static_medium) embree->update(s.flat);
-            embree->trace(rays, hits);
-        });
-        benchmark::DoNotOptimize(hits.data());
-    }
-    state.counters["threads"] = threads.count();
-    state.counters["rays"] = static_cast<double>(rays.size());
-    state.counters["same_prim_as_glint"] = agreement(hits, checked.reference);
-    state.counters["rays_per_s"] = benchmark::Counter(
-        static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
-}
-
-// Glint's frame and Embree's in turn (paired_frames.h), in one arena of N threads: on this
-// machine, whose speed drifts by tens of percent within minutes, the separate cases above
-// compare Glint and Embree at different moments even when interleaved. Counters: ms_embree
-// and ms_glint (means), and glint_speedup, Embree's time over Glint's (above 1, Glint's
-// frame is the shorter).
-void BM_GlintVsEmbree(benchmark::State& state, std::string scene_name, RayKind kind,
-                      EmbreeMode mode) {
-    const BenchScene& s = bench_scene(scene_name);
-    const CheckedRays checked(s, kind);  // untimed: the answers must not change
-    const std::vector<Ray>& rays = checked.rays;
-    std::vector<Hit> hits(rays.size());
-    CaseThreads threads(static_cast<int>(state.range(0)));
-    std::vector<RTCRayHit> embree_hits;
-    std::unique_ptr<EmbreeScene> embree;
-    threads.run([&] {
-        embree = std::make_unique<EmbreeScene>(s.flat, RTC_BUILD_QUALITY_LOW,
-                                               mode == EmbreeMode::refit);
-    });
-    FlatScene flat;
-    DacrtWorkspace workspace;
-    const auto embree_frame = [&] {
-        threads.run([&] {
-            embree->update(s.flat);
-            embree->trace(rays, embree_hits);
-        });
-    };
-    const auto glint_frame = [&] {
-        threads.run([&] {
-            flatten(s.scene, flat);
-            trace_dacrt(flat, rays, hits, DacrtOptions{}, workspace);
-        });
-    };
-    for (int i = 0; i < 5; ++i) embree_frame(), glint_frame();  // untimed, as in BM_Dacrt
-    const PairedSeconds seconds = time_pairs(state, embree_frame, glint_frame);
-    if (!checked.match(hits)) {
-        state.SkipWithError("hits differ from the serial reference");
-        return;
-    }
-    set_pair_counters(state, seconds, "ms_embree", "ms_glint", "glint_speedup");
-    state.counters["same_prim_as_glint"] = agreement(embree_hits, checked.reference);
-    state.counters["threads"] = threads.count();
-}
-
-void register_embree(const char* scene, RayKind kind, int cores) {
-    const std::pair<EmbreeMode, const char*> modes[] = {{EmbreeMode::rebuild_low, "embree-rebuild-low"},
-                                                        {EmbreeMode::refit, "embree-refit"},
-                                                        {EmbreeMode::static_medium, "embree-static-medium"}};
-    for (const auto& [mode, label] : modes) {
-        const std::string name = std::string(label) + "/" + scene + "/" + to_string(kind);
-        benchmark::RegisterBenchmark(name.c_str(), BM_Embree, std::string(scene), kind, mode)
-            ->DenseRange(1, 2 * cores)
-            ->ArgName("threads")
-            ->Unit(benchmark::kMillisecond)
-            ->UseRealTime()
-            ->MinTime(0.5);
-    }
-    const std::pair<EmbreeMode, const char*> paired[] = {
-        {EmbreeMode::rebuild_low, "glint-vs-embree-low"},
-        {EmbreeMode::refit, "glint-vs-embree-refit"}};
-    for (const auto& [mode, label] : paired) {
-        const std::string name = std::string(label) + "/" + scene + "/" + to_string(kind);
-        benchmark::RegisterBenchmark(name.c_str(), BM_GlintVsEmbree, std::string(scene), kind,
-                                     mode)
-            ->DenseRange(1, cores)
-            ->ArgName("threads")
-            ->Unit(benchmark::kMillisecond)
-            ->UseManualTime()
-            ->MinTime(0.5);
-    }
-}
-#endif
-
-// A leaf kernel alone, per ISA (leaf_case.h): all pairs of one leaf of `rays` x
-// `triangles`, with the rays in the lanes or, `triangle_lanes`, the triangles. Its closest
-// hits must be the scalar kernel's, bit for bit.
-void BM_LeafKernel(benchmark::State& state, Isa isa, std::size_t rays, std::size_t triangles,
-                   bool triangle_lanes) {
-    if (!isa_supported(isa)) {
-        state.SkipWithError("this CPU does not support the ISA");
-        return;
-    }
-    const LeafCase leaf(rays, triangles);
-    std::vector<float> best_t, best_prim, expected_t, expected_prim;
-    const simd::Kernels kernels = simd::kernels(isa);
-    const simd::LeafKernel kernel = triangle_lanes ? kernels.leaf_triangle_lanes : kernels.leaf;
-    for (auto _ : state) {
-        leaf.run(kernel, best_t, best_prim);
-        benchmark::DoNotOptimize(best_prim.data());
-    }
-    leaf.run(simd::kernels(Isa::scalar).leaf, expected_t, expected_prim);
-    const auto same_bits = [rays](const std::vector<float>& a, const std::vector<float>& b) {
-        return std::memcmp(a.data(), b.data(), rays * sizeof(float)) == 0;
-    };
-    if (!same_bits(best_t, expected_t) || !same_bits(best_prim, expected_prim)) {
-        state.SkipWithError("the kernel finds other hits than the scalar kernel");
-    }
-    state.counters["pairs_per_s"] = benchmark::Counter(
-        static_cast<double>(leaf.pairs()), benchmark::Counter::kIsIterationInvariantRate);
-}
-
-// The split kernel alone, on rays in cache. The timer covers the kernel only, not the copy
-// that gives each call the same input. The rays each side keeps must be the scalar path's.
-void BM_FilterKernel(benchmark::State& state, Isa isa) {
-    if (!isa_supported(isa)) {
-        state.SkipWithError("this CPU does not support the ISA");
-        return;
-    }
-    FilterCase filter;
-    const simd::SplitKernel kernel = simd::kernels(isa).split;
-    const simd::SplitResult expected = filter.run(simd::kernels(Isa::scalar).split);
-    simd::SplitResult found{};
-    for (auto _ : state) {
-        filter.reset();
-        const auto start = std::chrono::steady_clock::now();
-        found = filter.run(kernel);
-        const auto stop = std::chrono::steady_clock::now();
-        benchmark::DoNotOptimize(found);
-        state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
-    }
-    if (found.near.count != expected.near.count || found.far.count != expected.far.count) {
-        state.SkipWithError("the kernel keeps other rays than the scalar path");
-    }
-    state.counters["near"] = static_cast<double>(expected.near.count);
-    state.counters["far"] = static_cast<double>(expected.far.count);
-    state.counters["box_tests_per_s"] =
-        benchmark::Counter(static_cast<double>(2 * FilterCase::kRays),
-                           benchmark::Counter::kIsIterationInvariantRate);
-}
 
 void register_all() {
     for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
         const std::string isa_name(to_string(isa));
-        benchmark::RegisterBenchmark(("leaf/" + isa_name).c_str(), BM_LeafKernel, isa, 4096, 64,
-                                     false)
-            ->Unit(benchmark::kMicrosecond);
-        // A leaf by cost as the full dragon's reflection rays have them with AVX2: a dozen
-        // rays, hundreds of triangles (docs/tracer.md, "Leaves by cost").
-        for (const bool triangle_lanes : {false, true}) {
-            const std::string name = "leaf-few-rays/" + isa_name +
-                                     (triangle_lanes ? "/triangles-in-lanes" : "/rays-in-lanes");
-            benchmark::RegisterBenchmark(name.c_str(), BM_LeafKernel, isa, 12, 768,
-                                         triangle_lanes)
-                ->Unit(benchmark::kMicrosecond);
-        }
-        benchmark::RegisterBenchmark(("filter/" + isa_name).c_str(), BM_FilterKernel, isa)
-            ->Unit(benchmark::kMicrosecond)
-            ->UseManualTime();
+        register_kernel_cases(isa);
         benchmark::RegisterBenchmark(("dacrt-isa/dragon-room:4/reflect/" + isa_name).c_str(),
-                                     BM_DacrtIsa, std::string("dragon-room:4"), RayKind::reflect, isa)
+                                     BM_DacrtIsa, std::string("dragon-room:4"), RayKind::reflect,
+                                     isa)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
-    for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
+    const char* const scenes[] = {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2",
+                                  "dragon-room:1"};
+    for (const char* scene : scenes) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("dacrt/") + scene + "/" + to_string(kind);
-            benchmark::RegisterBenchmark(name.c_str(), BM_Dacrt, std::string(scene), kind, DacrtOptions{})
+            benchmark::RegisterBenchmark(name.c_str(), BM_Dacrt, std::string(scene), kind,
+                                         DacrtOptions{})
                 ->DenseRange(1, 2 * cores)
                 ->ArgName("threads")
                 ->Unit(benchmark::kMillisecond)
@@ -390,8 +219,9 @@ void register_all() {
             sah.split = DacrtSplit::binned_sah;
             for (const auto& [label, options] : {std::pair{"dacrt-thesis-leaves/", thesis_leaves},
                                                  std::pair{"dacrt-sah/", sah}}) {
-                benchmark::RegisterBenchmark((label + std::string(scene) + "/" + to_string(kind)).c_str(),
-                                             BM_Dacrt, std::string(scene), kind, options)
+                const std::string variant = label + std::string(scene) + "/" + to_string(kind);
+                benchmark::RegisterBenchmark(variant.c_str(), BM_Dacrt, std::string(scene), kind,
+                                             options)
                     ->Arg(cores)
                     ->ArgName("threads")
                     ->Unit(benchmark::kMillisecond)
@@ -414,7 +244,7 @@ void register_all() {
         }
 #if GLINT_HAVE_EMBREE
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
-            register_embree(scene, kind, cores);
+            register_embree_cases(scene, kind, cores);
         }
 #endif
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
@@ -432,7 +262,8 @@ void register_all() {
                 ->UseManualTime()
                 ->MinTime(1.0);
         }
-        benchmark::RegisterBenchmark((std::string("flatten/") + scene).c_str(), BM_Flatten, std::string(scene))
+        benchmark::RegisterBenchmark((std::string("flatten/") + scene).c_str(), BM_Flatten,
+                                     std::string(scene))
             ->DenseRange(1, 2 * cores)
             ->ArgName("threads")
             ->Unit(benchmark::kMillisecond)
@@ -441,7 +272,7 @@ void register_all() {
     register_machine_ceiling(cores);
     register_paired_options(cores);
     register_triangle_passes();
-    for (const char* scene : {"default", "dragon-room:4", "dragon-room:3", "dragon-room:2", "dragon-room:1"}) {
+    for (const char* scene : scenes) {
         for (RayKind kind : {RayKind::primary, RayKind::reflect, RayKind::diffuse}) {
             const std::string name = std::string("serial/") + scene + "/" + to_string(kind);
             benchmark::RegisterBenchmark(name.c_str(), BM_SerialReference, std::string(scene), kind)
