@@ -40,13 +40,4 @@ Isa resolve_isa(Isa isa) {
     return Isa::scalar;
 }
 
-int isa_lanes(Isa isa) {
-    switch (resolve_isa(isa)) {
-        case Isa::sse4: return 4;
-        case Isa::avx2: return 8;
-        case Isa::avx512: return 16;
-        default: return 1;
-    }
-}
-
 }  // namespace glint

@@ -24,7 +24,4 @@ bool isa_supported(Isa isa);
 /// automatic resolved to the widest supported ISA; others unchanged.
 Isa resolve_isa(Isa isa);
 
-/// How many floats a vector of the ISA holds (automatic: resolved first).
-int isa_lanes(Isa isa);
-
 }  // namespace glint
