@@ -187,37 +187,38 @@ std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height) {
     return camera_rays(camera);
 }
 
-void expect_dacrt_equals_oracle(const FlatScene& flat, const std::vector<Ray>& rays,
-                                std::size_t min_hits) {
+}  // namespace
+
+void expect_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
+                                 std::size_t min_hits, const std::string& where) {
     std::vector<Hit> expected(rays.size()), actual(rays.size());
     trace_oracle(flat, rays, expected);
+    std::size_t hits = 0;
+    for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
+    EXPECT_GE(hits, min_hits) << where;
     trace_dacrt_reference(flat, rays, actual);
-    EXPECT_TRUE(testing::hits_identical(expected, actual)) << "the serial reference";
+    EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", the serial reference";
     for (const KernelSet& set : kernel_sets()) {
         DacrtWorkspace workspace;
         trace_dacrt_with(flat, rays, actual, {}, workspace, set.kernels);
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << "trace_dacrt, " << set.name;
+        EXPECT_TRUE(testing::hits_identical(expected, actual))
+            << where << ", trace_dacrt, " << set.name;
     }
-    std::size_t hits = 0;
-    for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
-    EXPECT_GE(hits, min_hits);
 }
-
-}  // namespace
 
 void expect_scene_matches_oracle(const Scene& scene) {
     const FlatScene flat = flat_of(scene);
     const std::vector<Ray> primary = small_camera_rays(scene, 256, 144);
     // The room is closed, so every camera ray hits something.
-    expect_dacrt_equals_oracle(flat, primary, primary.size());
+    expect_tracers_match_oracle(flat, primary, primary.size(), "camera rays");
 
     std::vector<Hit> hits(primary.size());
     trace_dacrt_reference(flat, primary, hits);
     const auto reflect = secondary_rays(flat, primary, hits, SecondaryKind::reflect, 0);
     const auto diffuse = secondary_rays(flat, primary, hits, SecondaryKind::diffuse, 7);
     ASSERT_GT(reflect.size(), 500u) << "the reflective object should be in view";
-    expect_dacrt_equals_oracle(flat, reflect, reflect.size() * 9 / 10);
-    expect_dacrt_equals_oracle(flat, diffuse, diffuse.size() * 9 / 10);
+    expect_tracers_match_oracle(flat, reflect, reflect.size() * 9 / 10, "reflection rays");
+    expect_tracers_match_oracle(flat, diffuse, diffuse.size() * 9 / 10, "diffuse rays");
 
     // Random rays from inside the room: a closed room means every valid ray hits.
     auto random = testing::random_rays(20000, 11, 3.5f);
@@ -226,7 +227,7 @@ void expect_scene_matches_oracle(const Scene& scene) {
         r.tnear = 0;
         r.tfar = kInfinity;
     }
-    expect_dacrt_equals_oracle(flat, random, random.size());
+    expect_tracers_match_oracle(flat, random, random.size(), "random rays");
 }
 
 

@@ -45,8 +45,13 @@ std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint
 FlatScene flat_of(const Scene& scene);
 FlatScene flat_of(const Scene&& scene) = delete;  // the FlatScene refers to the scene
 
-/// The DACRT reference, and the parallel tracer with every kernel set (kernel_sets.h), equal
-/// the oracle bit for bit on the scene's camera rays (at 256x144), their reflection and
+/// The serial reference and the parallel tracer with every kernel set (kernel_sets.h: every
+/// ISA the CPU has, and 16 lanes on AVX2) give the oracle's hits bit for bit, of which there
+/// are at least `min_hits` (so that a case tests hits, not misses); `where` names the case.
+void expect_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
+                                 std::size_t min_hits, const std::string& where);
+
+/// expect_tracers_match_oracle on the scene's camera rays (at 256x144), their reflection and
 /// diffuse rays, and random rays from inside the room; every camera and random ray hits (the
 /// room is closed).
 void expect_scene_matches_oracle(const Scene& scene);

@@ -10,10 +10,8 @@
 #include <string>
 #include <tuple>
 
-#include "dacrt_with_kernels.h"
 #include "glint/dacrt.h"
 #include "glint/oracle.h"
-#include "kernel_sets.h"
 #include "test_support.h"
 
 namespace glint {
@@ -87,25 +85,6 @@ TEST(DacrtDegenerate, NoRaysAndOneTriangle) {
                  std::invalid_argument);
 }
 
-// The serial reference and the parallel tracer with every kernel set (kernel_sets.h: every
-// ISA the CPU has, and 16 lanes on AVX2) give the oracle's hits, of which there are more
-// than `min_hits` (so that the case tests hits, not misses).
-void expect_both_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
-                                      std::size_t min_hits, const std::string& where) {
-    std::vector<Hit> expected(rays.size()), actual(rays.size());
-    trace_oracle(flat, rays, expected);
-    std::size_t hits = 0;
-    for (const Hit& h : expected) hits += h.is_hit() ? 1 : 0;
-    EXPECT_GT(hits, min_hits) << where;
-    trace_dacrt_reference(flat, rays, actual);
-    EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", reference";
-    for (const testing::KernelSet& set : testing::kernel_sets()) {
-        DacrtWorkspace workspace;
-        trace_dacrt_with(flat, rays, actual, {}, workspace, set.kernels);
-        EXPECT_TRUE(testing::hits_identical(expected, actual)) << where << ", " << set.name;
-    }
-}
-
 // Soups moved far from the rays' origins, with small triangles: Moeller-Trumbore's t is then
 // least exact, and a candidate whose point lies off its triangle must not cull the real
 // closest hit (moller_trumbore.h, ray_box.h). Each case here gave the parallel tracer other
@@ -132,10 +111,10 @@ TEST(DacrtFarFromTheOrigin, BothTracersMatchTheOracle) {
         const FlatScene flat = testing::make_flat(tris);
         const std::vector<Ray> rays =
             testing::mixed_rays(flat, 2000, c.seed * 3 + static_cast<std::uint64_t>(c.kind));
-        expect_both_tracers_match_oracle(flat, rays, rays.size() / 4,
-                                         testing::to_string(c.kind) + " x" +
-                                             std::to_string(c.scale) + " at " +
-                                             std::to_string(c.offset));
+        testing::expect_tracers_match_oracle(flat, rays, rays.size() / 4,
+                                             testing::to_string(c.kind) + " x" +
+                                                 std::to_string(c.scale) + " at " +
+                                                 std::to_string(c.offset));
     }
 }
 
@@ -169,7 +148,7 @@ TEST(DacrtMixedScales, BothTracersMatchTheOracle) {
         tris.insert(tris.end(), c.large.begin(), c.large.end());
         const FlatScene flat = testing::make_flat(tris);
         const std::vector<Ray> rays = testing::mixed_rays(flat, 2000, 23);
-        expect_both_tracers_match_oracle(flat, rays, rays.size() / 4, c.what);
+        testing::expect_tracers_match_oracle(flat, rays, rays.size() / 4, c.what);
     }
 }
 
@@ -189,9 +168,9 @@ TEST(DacrtShortDirections, BothTracersMatchTheOracle) {
                                std::ldexp(r.direction.y, -shorter_by),
                                std::ldexp(r.direction.z, -shorter_by)};
             }
-            expect_both_tracers_match_oracle(flat, rays, rays.size() / 4,
-                                             testing::to_string(kind) + ", directions x 2^-" +
-                                                 std::to_string(shorter_by));
+            testing::expect_tracers_match_oracle(
+                flat, rays, rays.size() / 4,
+                testing::to_string(kind) + ", directions x 2^-" + std::to_string(shorter_by));
         }
     }
 }
@@ -252,7 +231,7 @@ TEST(DacrtBoxWorld, RaysOnTheGridPlanesMatchTheOracle) {
             r.id = static_cast<std::uint32_t>(i);
         }
 
-        expect_both_tracers_match_oracle(
+        testing::expect_tracers_match_oracle(
             flat, rays, rays.size() / 3,
             "scale " + std::to_string(c.scale) + ", offset " + std::to_string(c.offset));
     }
