@@ -13,25 +13,14 @@
 #pragma GCC target("avx2")
 #include "simd/vfloat_avx2.h"
 #include "vfloat_pair.h"
-#include "simd/filter_kernel.h"
-#include "simd/leaf_kernel.h"
-#include "simd/ray_io_kernel.h"
+#include "simd/kernel_table.h"
 
 namespace glint::testing {
 
 simd::Kernels sixteen_lanes_on_avx2() {
     using V = simd::VFloatPair<simd::VFloat8>;
     static_assert(V::kWidth == 16, "AVX-512's width");
-    return {.lanes = V::kWidth,
-            .partition = simd::partition_rays_with<V>,
-            .split = simd::split_rays_with<V>,
-            .split_sides = simd::split_sides_with<V>,
-            .split_place = simd::split_place_with<V>,
-            .leaf = simd::intersect_leaf_with<V>,
-            .leaf_triangle_lanes = simd::intersect_leaf_triangle_lanes_with<V>,
-            .load_rays = simd::load_rays_with<V>,
-            .finish_hits = simd::finish_hits_with<V>,
-            .triangles = simd::triangle_kernels_avx2()};
+    return simd::kernel_table<V>(simd::triangle_kernels_avx2());
 }
 
 }  // namespace glint::testing

@@ -9,24 +9,11 @@
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #include "vfloat_avx2.h"
-#include "filter_kernel.h"
-#include "leaf_kernel.h"
-#include "ray_io_kernel.h"
+#include "kernel_table.h"
 
 namespace glint::simd {
 
-Kernels kernels_avx2() {
-    return {.lanes = VFloat8::kWidth,
-            .partition = partition_rays_with<VFloat8>,
-            .split = split_rays_with<VFloat8>,
-            .split_sides = split_sides_with<VFloat8>,
-            .split_place = split_place_with<VFloat8>,
-            .leaf = intersect_leaf_with<VFloat8>,
-            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat8>,
-            .load_rays = load_rays_with<VFloat8>,
-            .finish_hits = finish_hits_with<VFloat8>,
-            .triangles = triangle_kernels_avx2()};
-}
+Kernels kernels_avx2() { return kernel_table<VFloat8>(triangle_kernels_avx2()); }
 
 }  // namespace glint::simd
 #pragma GCC pop_options

@@ -14,24 +14,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include "vfloat_avx512.h"
-#include "filter_kernel.h"
-#include "leaf_kernel.h"
-#include "ray_io_kernel.h"
+#include "kernel_table.h"
 
 namespace glint::simd {
 
-Kernels kernels_avx512() {
-    return {.lanes = VFloat16::kWidth,
-            .partition = partition_rays_with<VFloat16>,
-            .split = split_rays_with<VFloat16>,
-            .split_sides = split_sides_with<VFloat16>,
-            .split_place = split_place_with<VFloat16>,
-            .leaf = intersect_leaf_with<VFloat16>,
-            .leaf_triangle_lanes = intersect_leaf_triangle_lanes_with<VFloat16>,
-            .load_rays = load_rays_with<VFloat16>,
-            .finish_hits = finish_hits_with<VFloat16>,
-            .triangles = triangle_kernels_avx512()};
-}
+Kernels kernels_avx512() { return kernel_table<VFloat16>(triangle_kernels_avx512()); }
 
 }  // namespace glint::simd
 #pragma GCC diagnostic pop
