@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(glint_test_support STATIC test_support.cpp kernel_sets.cpp sixteen_lanes_avx2.cpp)
+add_library(glint_test_support STATIC test_support.cpp kernel_sets.cpp sixteen_lanes_avx2.cpp
+    double_precision_check.cpp)
 target_link_libraries(glint_test_support PUBLIC glint::core glint::flags GTest::gtest)
 # The kernel sets (kernel_sets.h), and the tests of the SIMD kernels and the triangle bins,
 # reach the tracer's private headers directly.
@@ -22,6 +23,7 @@ add_executable(glint_tests
     ray_io_kernel_test.cpp
     scenes_test.cpp
     tracer_oracle_test.cpp
+    double_precision_test.cpp
     triangle_bins_test.cpp
     triangle_grid_test.cpp
     side_split_test.cpp

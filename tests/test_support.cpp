@@ -177,17 +177,12 @@ std::string describe(const Hit& h) {
                                          << " hits differ" << first.str();
 }
 
-namespace {
-
-// Primary rays of the scene's camera at a reduced size, with the same view.
 std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height) {
     Camera camera = scene.camera;
     camera.width = width;
     camera.height = height;
     return camera_rays(camera);
 }
-
-}  // namespace
 
 void expect_tracers_match_oracle(const FlatScene& flat, std::span<const Ray> rays,
                                  std::size_t min_hits, const std::string& where) {

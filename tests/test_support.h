@@ -41,6 +41,9 @@ std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint
 /// Checks that two hit arrays are identical to the bit and reports the first few that are not.
 ::testing::AssertionResult hits_identical(std::span<const Hit> expected, std::span<const Hit> actual);
 
+/// Primary rays of the scene's camera at a reduced size, with the same view.
+std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height);
+
 /// The scene flattened.
 FlatScene flat_of(const Scene& scene);
 FlatScene flat_of(const Scene&& scene) = delete;  // the FlatScene refers to the scene

@@ -175,6 +175,66 @@ TEST(DacrtShortDirections, BothTracersMatchTheOracle) {
     }
 }
 
+// Every step of the hit test is a product, quotient or difference of coordinates, so
+// multiplying them by a power of two changes no bit of an answer as long as nothing
+// overflows or falls to a subnormal. A scene and its rays scaled by 2^k (vertices, origins
+// and directions: t stays) must give the same hits, and directions alone scaled by 2^j
+// (tnear and tfar by 2^-j) the same triangles, u and v, with t times 2^-j. An absolute
+// tolerance anywhere (the oracle's test, the tracers' last check of each winner, the
+// filters' or the grid's slack) fails this; the scene at 2^-30 has edges of 1e-12.
+TEST(DacrtPowerOfTwoScale, AnswersScaleExactly) {
+    const auto scaled = [](Vec3 v, int k) {
+        return Vec3{std::ldexp(v.x, k), std::ldexp(v.y, k), std::ldexp(v.z, k)};
+    };
+    for (const SoupKind kind : {SoupKind::uniform, SoupKind::thin_slab, SoupKind::huge_and_tiny}) {
+        // The soup's corners, from which both scenes are built (v0 + e1 need not give back
+        // the v1 that e1 came from).
+        std::vector<std::array<Vec3, 3>> corners;
+        for (const IntersectTriangle& t : testing::make_soup(kind, 600, 31).intersect) {
+            corners.push_back({t.v0, t.v0 + t.e1, t.v0 + t.e2});
+        }
+        const FlatScene base = testing::make_flat(corners);
+        const std::vector<Ray> base_rays = testing::mixed_rays(base, 2000, 32);
+        std::vector<Hit> expected(base_rays.size());
+        trace_oracle(base, base_rays, expected);
+
+        for (const int k : {-30, 30}) {
+            std::vector<std::array<Vec3, 3>> tris;
+            for (const auto& [a, b, c] : corners) {
+                tris.push_back({scaled(a, k), scaled(b, k), scaled(c, k)});
+            }
+            const FlatScene flat = testing::make_flat(tris);
+            std::vector<Ray> rays = base_rays;
+            for (Ray& r : rays) {
+                r.origin = scaled(r.origin, k);
+                r.direction = scaled(r.direction, k);
+            }
+            const std::string where = testing::to_string(kind) + ", scene x 2^" + std::to_string(k);
+            std::vector<Hit> oracle(rays.size());
+            trace_oracle(flat, rays, oracle);
+            EXPECT_TRUE(testing::hits_identical(expected, oracle)) << where;
+            testing::expect_tracers_match_oracle(flat, rays, rays.size() / 4, where);
+        }
+
+        for (const int j : {-20, 20}) {
+            std::vector<Ray> rays = base_rays;
+            for (Ray& r : rays) {
+                r.direction = scaled(r.direction, j);
+                r.tnear = std::ldexp(r.tnear, -j);
+                r.tfar = std::ldexp(r.tfar, -j);
+            }
+            std::vector<Hit> hits_scaled = expected;
+            for (Hit& h : hits_scaled) h.t = std::ldexp(h.t, -j);
+            const std::string where =
+                testing::to_string(kind) + ", directions x 2^" + std::to_string(j);
+            std::vector<Hit> oracle(rays.size());
+            trace_oracle(base, rays, oracle);
+            EXPECT_TRUE(testing::hits_identical(hits_scaled, oracle)) << where;
+            testing::expect_tracers_match_oracle(base, rays, rays.size() / 4, where);
+        }
+    }
+}
+
 // Boxes on a grid, as rooms and buildings are made, and rays on the grid's planes: origins on
 // the boxes' faces, edges and corners, directions with components of exactly +0 or -0 (the
 // filters' slab test divides by them) or along an axis, some rays lying in a face's plane.
