@@ -21,6 +21,7 @@ add_library(glint_core
     src/ray_file.cpp
     src/scene.cpp
     src/shading.cpp
+    src/text_numbers.cpp
     src/simd/kernels.cpp
     src/simd/kernels_avx2.cpp
     src/simd/kernels_avx512.cpp

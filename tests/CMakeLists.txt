@@ -24,6 +24,7 @@ add_executable(glint_tests
     scenes_test.cpp
     tracer_oracle_test.cpp
     double_precision_test.cpp
+    model_numbers_test.cpp
     triangle_bins_test.cpp
     triangle_grid_test.cpp
     side_split_test.cpp

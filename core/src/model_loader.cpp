@@ -1,25 +1,25 @@
 #include "glint/model_loader.h"
 
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <poll.h>
-#include <sys/resource.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <string>
 #include <vector>
 
-#include <assimp/Importer.hpp>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include "glint/ascii_ply.h"
 #include "model_stream.h"
+#include "text_numbers.h"
 
 namespace glint {
 
@@ -27,8 +27,8 @@ namespace {
 
 Eigen::Matrix4f to_eigen(const aiMatrix4x4& m) {
     Eigen::Matrix4f e;
-    e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2,
-        m.d3, m.d4;
+    e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
+        m.d4;
     return e;
 }
 
@@ -37,7 +37,8 @@ Material convert_material(const aiMaterial& in) {
     aiString name;
     if (in.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) m.name = name.C_Str();
     aiColor3D color;
-    if (in.Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS) m.base_color = {color.r, color.g, color.b};
+    if (in.Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS)
+        m.base_color = {color.r, color.g, color.b};
     float value = 0;
     if (in.Get(AI_MATKEY_REFLECTIVITY, value) == AI_SUCCESS) m.reflectivity = value;
     if (in.Get(AI_MATKEY_METALLIC_FACTOR, value) == AI_SUCCESS) m.reflectivity = value;
@@ -49,22 +50,23 @@ Material convert_material(const aiMaterial& in) {
     return m;
 }
 
-Mesh convert_mesh(const aiMesh& in) {
+// The mesh, its numbers as the file writes them (`fix`, text_numbers.h).
+Mesh convert_mesh(const aiMesh& in, const NumberFix& fix) {
     Mesh m;
     m.name = in.mName.C_Str();
     m.positions.resize(in.mNumVertices);
     m.texcoords.resize(in.mNumVertices);
+    const auto fixed = [&](const aiVector3D& v) { return Vec3{fix(v.x), fix(v.y), fix(v.z)}; };
     for (unsigned i = 0; i < in.mNumVertices; ++i) {
-        m.positions[i] = {in.mVertices[i].x, in.mVertices[i].y, in.mVertices[i].z};
+        m.positions[i] = fixed(in.mVertices[i]);
         if (in.mTextureCoords[0]) {
-            m.texcoords[i] = {in.mTextureCoords[0][i].x, in.mTextureCoords[0][i].y};
+            m.texcoords[i] = {fix(in.mTextureCoords[0][i].x), fix(in.mTextureCoords[0][i].y)};
         }
     }
     if (in.mNormals) {
         m.normals.resize(in.mNumVertices);
-        for (unsigned i = 0; i < in.mNumVertices; ++i) {
-            m.normals[i] = normalize({in.mNormals[i].x, in.mNormals[i].y, in.mNormals[i].z});
-        }
+        for (unsigned i = 0; i < in.mNumVertices; ++i)
+            m.normals[i] = normalize(fixed(in.mNormals[i]));
     }
     m.faces.reserve(in.mNumFaces);
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
@@ -98,8 +100,11 @@ Scene import_with_assimp(const std::filesystem::path& path) {
     if ((in->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !in->mRootNode) {
         throw ModelError("the file holds no complete scene");
     }
+    const NumberFix fix = NumberFix::for_file(path);
     Scene scene;
-    for (unsigned i = 0; i < in->mNumMeshes; ++i) scene.meshes.push_back(convert_mesh(*in->mMeshes[i]));
+    for (unsigned i = 0; i < in->mNumMeshes; ++i) {
+        scene.meshes.push_back(convert_mesh(*in->mMeshes[i], fix));
+    }
     for (unsigned i = 0; i < in->mNumMaterials; ++i) {
         scene.materials.push_back(convert_material(*in->mMaterials[i]));
     }
@@ -182,7 +187,8 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
     const std::string name = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw ModelError(name + ": no such file");
-    if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(name + ": not a regular file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw ModelError(name + ": not a regular file");
     if (!is_supported_model_extension(path)) {
         throw ModelError(name + ": unsupported model format '" + path.extension().string() +
                          "' (supported: .ply .obj .gltf .glb .stl .off)");
@@ -222,7 +228,8 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
             break;
         }
         pollfd pfd{fds[0], POLLIN, 0};
-        const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+        const int ready =
+            ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
         if (ready < 0 && errno == EINTR) continue;
         if (ready <= 0) continue;
         const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
@@ -264,11 +271,10 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
     try {
         for (Mesh& mesh : scene.meshes) {
             // Missing, zero or non-finite normals in the file: compute smooth ones instead.
-            const bool usable =
-                mesh.normals.size() == mesh.positions.size() &&
-                std::all_of(mesh.normals.begin(), mesh.normals.end(), [](Vec3 n) {
-                    return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0);
-                });
+            const bool usable = mesh.normals.size() == mesh.positions.size() &&
+                                std::all_of(mesh.normals.begin(), mesh.normals.end(), [](Vec3 n) {
+                                    return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0);
+                                });
             if (!usable) compute_smooth_normals(mesh);
         }
         validate(scene);

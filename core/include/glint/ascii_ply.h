@@ -6,7 +6,8 @@
 // double and rounded once to float", and Assimp parses straight to float with a fast parser
 // that is not correctly rounded (it disagrees with strtof on 1,890 corners of the full
 // dragon). This reader parses with std::from_chars, correctly rounded, into double. It only
-// serves built-in scenes; model files in general go through load_model.
+// serves built-in scenes; model files in general go through load_model, which puts Assimp's
+// floats back to the nearest (core/src/text_numbers.h).
 
 #include <array>
 #include <cstdint>

@@ -5,7 +5,9 @@
 // some malformed ones, so Glint never runs it in its own process: load_model forks a child
 // that imports the file and streams the meshes back through a pipe. A crash, a hang or an
 // error in the child becomes a ModelError in the caller; what comes back is validated
-// (indices in range, finite vertices, at least one triangle) before anyone uses it.
+// (indices in range, finite vertices, at least one triangle) before anyone uses it. The
+// numbers of a text file (OBJ, OFF, ASCII PLY and STL) are the floats nearest their text,
+// which Assimp's own parser does not always give (core/src/text_numbers.h).
 //
 // Triangle ids: Assimp's node tree is walked depth first (a node's meshes in order, then its
 // children in order); every (node, mesh) pair becomes an instance with the node's world
