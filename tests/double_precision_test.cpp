@@ -40,7 +40,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, SoupInDoublePrecision,
                          [](const auto& kind) { return testing::to_string(kind.param); });
 
 // Far from the origin the float test loses bits to o - v0; short directions make t large.
-TEST(SoupInDoublePrecision, FarFromTheOriginAndShortDirections) {
+TEST(MovedSoupInDoublePrecision, FarFromTheOriginAndShortDirections) {
     const FlatScene base = testing::make_soup(SoupKind::clustered, 1500, 43);
     const std::vector<Ray> base_rays = testing::mixed_rays(base, 3000, 44);
     for (const auto& [offset, scale, shorter_by] :

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -110,6 +111,8 @@ struct Format {
     const char* extension;
     std::function<std::string(const NumberedTriangles&)> text;
 };
+
+void PrintTo(const Format& format, std::ostream* os) { *os << format.extension; }
 
 class TextModelNumbers : public ::testing::TestWithParam<Format> {};
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <random>
 #include <span>
 #include <string>
@@ -19,6 +20,8 @@ namespace glint::testing {
 /// Kinds of random triangle soup the tracer must handle exactly.
 enum class SoupKind { uniform, clustered, thin_slab, huge_and_tiny, duplicated, zero_area };
 std::string to_string(SoupKind kind);
+/// How GoogleTest names a SoupKind parameter (in ctest's test names, among others).
+inline void PrintTo(SoupKind kind, std::ostream* os) { *os << to_string(kind); }
 
 /// A random soup of `count` triangles in roughly [-1, 1]^3, reproducible from `seed`.
 FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed);
@@ -39,7 +42,8 @@ std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint
 std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed);
 
 /// Checks that two hit arrays are identical to the bit and reports the first few that are not.
-::testing::AssertionResult hits_identical(std::span<const Hit> expected, std::span<const Hit> actual);
+::testing::AssertionResult hits_identical(std::span<const Hit> expected,
+                                          std::span<const Hit> actual);
 
 /// Primary rays of the scene's camera at a reduced size, with the same view.
 std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height);
