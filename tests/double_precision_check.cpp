@@ -9,8 +9,10 @@
 #include <sstream>
 #include <vector>
 
+#include "glint/camera_rays.h"
 #include "glint/dacrt.h"
 #include "glint/moller_trumbore.h"
+#include "test_support.h"
 
 namespace glint::testing {
 namespace {
@@ -226,6 +228,22 @@ void expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray
     EXPECT_GE(v.decided_hits, min_decided_hits)
         << where << ": " << v.decided_hits << " decided hits, " << v.decided_misses
         << " decided misses, " << v.undecided << " undecided of " << v.rays;
+}
+
+void expect_scene_right_in_double_precision(const Scene& scene, int width, int height,
+                                            std::size_t min_secondary) {
+    const FlatScene flat = flat_of(scene);
+    const std::vector<Ray> primary = small_camera_rays(scene, width, height);
+    expect_right_in_double_precision(flat, primary, primary.size() * 9 / 10, "camera rays");
+    std::vector<Hit> hits(primary.size());
+    trace_dacrt(flat, primary, hits);
+    for (const SecondaryKind kind : {SecondaryKind::reflect, SecondaryKind::diffuse}) {
+        const std::vector<Ray> rays = secondary_rays(flat, primary, hits, kind, 5);
+        const std::string where =
+            kind == SecondaryKind::reflect ? "reflection rays" : "diffuse rays";
+        ASSERT_GE(rays.size(), min_secondary) << where;
+        expect_right_in_double_precision(flat, rays, rays.size() * 8 / 10, where);
+    }
 }
 
 }  // namespace glint::testing

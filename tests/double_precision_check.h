@@ -17,6 +17,7 @@
 
 #include "glint/flat_scene.h"
 #include "glint/ray.h"
+#include "glint/scene.h"
 
 namespace glint::testing {
 
@@ -42,5 +43,11 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
 /// judges hits and not only misses and near calls. `where` names the case.
 void expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray> rays,
                                       std::size_t min_decided_hits, const std::string& where);
+
+/// The same on a scene's camera rays at width x height (9 in 10 of them decided hits, the
+/// room being closed) and on their reflection and diffuse rays (8 in 10, and at least
+/// `min_secondary` of each kind, so that the reflective object is in view).
+void expect_scene_right_in_double_precision(const Scene& scene, int width, int height,
+                                            std::size_t min_secondary);
 
 }  // namespace glint::testing

@@ -46,20 +46,13 @@ TEST(MovedSoupInDoublePrecision, FarFromTheOriginAndShortDirections) {
     for (const auto& [offset, scale, shorter_by] :
          {std::tuple{Vec3{2e4f, -5e3f, 1e3f}, 1.0f, 0}, std::tuple{Vec3{3e5f, 0, -3e5f}, 100.0f, 0},
           std::tuple{Vec3{0.25f, 0, 0}, 1e-3f, 0}, std::tuple{Vec3{0, 0, 0}, 1.0f, 60}}) {
-        std::vector<std::array<Vec3, 3>> tris;
-        for (const IntersectTriangle& t : base.intersect) {
-            tris.push_back({t.v0 * scale + offset, (t.v0 + t.e1) * scale + offset,
-                            (t.v0 + t.e2) * scale + offset});
-        }
-        const FlatScene flat = testing::make_flat(tris);
-        std::vector<Ray> rays = base_rays;
+        auto [flat, rays] = testing::moved_case(base, base_rays, offset, scale);
         for (Ray& r : rays) {
-            r.origin = r.origin * scale + offset;
             r.direction = {std::ldexp(r.direction.x, -shorter_by),
                            std::ldexp(r.direction.y, -shorter_by),
                            std::ldexp(r.direction.z, -shorter_by)};
-            r.tnear = std::ldexp(r.tnear * scale, shorter_by);
-            r.tfar = std::ldexp(r.tfar * scale, shorter_by);
+            r.tnear = std::ldexp(r.tnear, shorter_by);
+            r.tfar = std::ldexp(r.tfar, shorter_by);
         }
         std::ostringstream where;
         where << "offset " << offset.x << ", scale " << scale << ", directions x 2^-" << shorter_by;
@@ -71,20 +64,8 @@ TEST(MovedSoupInDoublePrecision, FarFromTheOriginAndShortDirections) {
 // the room: what the renderer traces.
 TEST(SceneInDoublePrecision, DefaultScene) {
     const Scene scene = load_scene("default");
+    testing::expect_scene_right_in_double_precision(scene, 128, 72, 100);
     const FlatScene flat = testing::flat_of(scene);
-    const std::vector<Ray> primary = testing::small_camera_rays(scene, 128, 72);
-    testing::expect_right_in_double_precision(flat, primary, primary.size() * 9 / 10,
-                                              "camera rays");
-
-    std::vector<Hit> hits(primary.size());
-    trace_dacrt(flat, primary, hits);
-    for (const SecondaryKind kind : {SecondaryKind::reflect, SecondaryKind::diffuse}) {
-        const std::vector<Ray> rays = secondary_rays(flat, primary, hits, kind, 5);
-        ASSERT_GT(rays.size(), 100u);
-        testing::expect_right_in_double_precision(
-            flat, rays, rays.size() * 8 / 10,
-            kind == SecondaryKind::reflect ? "reflection rays" : "diffuse rays");
-    }
     std::vector<Ray> inside = testing::random_rays(3000, 45, 3.5f);
     for (Ray& r : inside) {
         r.origin.y = r.origin.y * 0.6f + 2.5f;

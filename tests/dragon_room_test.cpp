@@ -8,8 +8,6 @@
 
 #include "double_precision_check.h"
 #include "glint/builtin_scenes.h"
-#include "glint/camera_rays.h"
-#include "glint/dacrt.h"
 #include "glint/oracle.h"
 #include "glint/ray_file.h"
 #include "test_support.h"
@@ -77,19 +75,10 @@ TEST(DragonRoom, MatchesItsDefinition) {
 TEST(DragonRoom, DacrtMatchesOracle) { testing::expect_scene_matches_oracle(load_scene("dragon-room:4")); }
 
 // The dragon's 11,102 triangles against the independent judge in double precision
-// (double_precision_check.h): its camera rays, and the reflection rays of its pixels.
+// (double_precision_check.h): its camera rays, and the reflection and diffuse rays of its
+// pixels.
 TEST(DragonRoom, RightInDoublePrecision) {
-    const Scene scene = load_scene("dragon-room:4");
-    const FlatScene flat = testing::flat_of(scene);
-    const std::vector<Ray> primary = testing::small_camera_rays(scene, 96, 54);
-    testing::expect_right_in_double_precision(flat, primary, primary.size() * 9 / 10,
-                                              "camera rays");
-    std::vector<Hit> hits(primary.size());
-    trace_dacrt(flat, primary, hits);
-    const std::vector<Ray> reflect = secondary_rays(flat, primary, hits, SecondaryKind::reflect, 0);
-    ASSERT_GT(reflect.size(), 300u) << "the dragon should fill part of the view";
-    testing::expect_right_in_double_precision(flat, reflect, reflect.size() * 8 / 10,
-                                              "reflection rays");
+    testing::expect_scene_right_in_double_precision(load_scene("dragon-room:4"), 96, 54, 300);
 }
 
 // The acceptance run: a million random rays through glint trace on the full dragon,

@@ -53,31 +53,35 @@ NumberedTriangles numbered_triangles(std::size_t faces, std::uint64_t seed) {
     return t;
 }
 
-std::string obj_text(const NumberedTriangles& t) {
-    std::string s = "# numbers in several formats\n";
+// A line `prefix x y z` for every vertex, as written.
+std::string vertex_lines(const NumberedTriangles& t, const std::string& prefix) {
+    std::string s;
     for (std::size_t v = 0; v < t.tokens.size() / 3; ++v) {
-        s += "v " + t.tokens[3 * v] + ' ' + t.tokens[3 * v + 1] + ' ' + t.tokens[3 * v + 2] + '\n';
-    }
-    for (std::size_t f = 0; f < t.faces(); ++f) {
-        s += "f " + std::to_string(3 * f + 1) + ' ' + std::to_string(3 * f + 2) + ' ' +
-             std::to_string(3 * f + 3) + '\n';
+        s +=
+            prefix + t.tokens[3 * v] + ' ' + t.tokens[3 * v + 1] + ' ' + t.tokens[3 * v + 2] + '\n';
     }
     return s;
 }
 
-std::string ply_text(const NumberedTriangles& t) {
-    std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(t.tokens.size() / 3) +
-                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-                    std::to_string(t.faces()) +
-                    "\nproperty list uchar int vertex_indices\nend_header\n";
-    for (std::size_t v = 0; v < t.tokens.size() / 3; ++v) {
-        s += t.tokens[3 * v] + ' ' + t.tokens[3 * v + 1] + ' ' + t.tokens[3 * v + 2] + '\n';
-    }
+// A line `prefix a b c` for every face, its vertices counted from `first`.
+std::string face_lines(const NumberedTriangles& t, const std::string& prefix, std::size_t first) {
+    std::string s;
     for (std::size_t f = 0; f < t.faces(); ++f) {
-        s += "3 " + std::to_string(3 * f) + ' ' + std::to_string(3 * f + 1) + ' ' +
-             std::to_string(3 * f + 2) + '\n';
+        s += prefix + std::to_string(3 * f + first) + ' ' + std::to_string(3 * f + first + 1) +
+             ' ' + std::to_string(3 * f + first + 2) + '\n';
     }
     return s;
+}
+
+std::string obj_text(const NumberedTriangles& t) {
+    return "# numbers in several formats\n" + vertex_lines(t, "v ") + face_lines(t, "f ", 1);
+}
+
+std::string ply_text(const NumberedTriangles& t) {
+    return "ply\nformat ascii 1.0\nelement vertex " + std::to_string(t.tokens.size() / 3) +
+           "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+           std::to_string(t.faces()) + "\nproperty list uchar int vertex_indices\nend_header\n" +
+           vertex_lines(t, "") + face_lines(t, "3 ", 0);
 }
 
 std::string stl_text(const NumberedTriangles& t) {
@@ -95,16 +99,8 @@ std::string stl_text(const NumberedTriangles& t) {
 }
 
 std::string off_text(const NumberedTriangles& t) {
-    std::string s =
-        "OFF\n" + std::to_string(t.tokens.size() / 3) + ' ' + std::to_string(t.faces()) + " 0\n";
-    for (std::size_t v = 0; v < t.tokens.size() / 3; ++v) {
-        s += t.tokens[3 * v] + ' ' + t.tokens[3 * v + 1] + ' ' + t.tokens[3 * v + 2] + '\n';
-    }
-    for (std::size_t f = 0; f < t.faces(); ++f) {
-        s += "3 " + std::to_string(3 * f) + ' ' + std::to_string(3 * f + 1) + ' ' +
-             std::to_string(3 * f + 2) + '\n';
-    }
-    return s;
+    return "OFF\n" + std::to_string(t.tokens.size() / 3) + ' ' + std::to_string(t.faces()) +
+           " 0\n" + vertex_lines(t, "") + face_lines(t, "3 ", 0);
 }
 
 struct Format {
@@ -182,19 +178,19 @@ TEST(NumberFix, LeavesSharedValuesAndBinaryFilesAlone) {
     const auto dir = testing::fresh_temp_dir("number_fix");
     testing::write_text(dir / "one.obj", "v " + first + " 0 0\n");
     testing::write_text(dir / "both.obj", "v " + first + " " + second + " 0\n");
-    EXPECT_EQ(NumberFix::for_file(dir / "one.obj")(shared), nearest);
-    EXPECT_EQ(NumberFix::for_file(dir / "both.obj")(shared), shared);
+    EXPECT_EQ(NumberFix::for_file(dir / "one.obj", ".obj")(shared), nearest);
+    EXPECT_EQ(NumberFix::for_file(dir / "both.obj", ".obj")(shared), shared);
 
     // The same text in a binary PLY's body is not a number of the file.
     testing::write_text(dir / "binary.ply",
                         "ply\nformat binary_little_endian 1.0\nelement vertex 0\n"
                         "property float x\nend_header\n" +
                             first + "\n");
-    EXPECT_EQ(NumberFix::for_file(dir / "binary.ply").size(), 0u);
+    EXPECT_EQ(NumberFix::for_file(dir / "binary.ply", ".ply").size(), 0u);
     testing::write_text(
         dir / "ascii.ply",
         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n" + first + "\n");
-    EXPECT_EQ(NumberFix::for_file(dir / "ascii.ply")(shared), nearest);
+    EXPECT_EQ(NumberFix::for_file(dir / "ascii.ply", ".ply")(shared), nearest);
 }
 
 }  // namespace

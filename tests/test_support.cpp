@@ -177,6 +177,21 @@ std::string describe(const Hit& h) {
                                          << " hits differ" << first.str();
 }
 
+MovedCase moved_case(const FlatScene& flat, std::span<const Ray> rays, Vec3 offset, float scale) {
+    std::vector<std::array<Vec3, 3>> tris;
+    for (const IntersectTriangle& t : flat.intersect) {
+        tris.push_back({t.v0 * scale + offset, (t.v0 + t.e1) * scale + offset,
+                        (t.v0 + t.e2) * scale + offset});
+    }
+    MovedCase moved{make_flat(tris), {rays.begin(), rays.end()}};
+    for (Ray& r : moved.rays) {
+        r.origin = r.origin * scale + offset;
+        r.tnear *= scale;
+        r.tfar *= scale;
+    }
+    return moved;
+}
+
 std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height) {
     Camera camera = scene.camera;
     camera.width = width;

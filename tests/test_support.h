@@ -41,9 +41,16 @@ std::vector<Ray> aimed_rays(const FlatScene& scene, std::size_t count, std::uint
 /// Half random_rays, half aimed_rays, interleaved.
 std::vector<Ray> mixed_rays(const FlatScene& scene, std::size_t count, std::uint64_t seed);
 
+/// A scene of explicit triangles and its rays, every point p of both moved to p * scale +
+/// offset (tnear and tfar scaled with them, so that t names the same points).
+struct MovedCase {
+    FlatScene flat;
+    std::vector<Ray> rays;
+};
+MovedCase moved_case(const FlatScene& flat, std::span<const Ray> rays, Vec3 offset, float scale);
+
 /// Checks that two hit arrays are identical to the bit and reports the first few that are not.
-::testing::AssertionResult hits_identical(std::span<const Hit> expected,
-                                          std::span<const Hit> actual);
+::testing::AssertionResult hits_identical(std::span<const Hit> expected, std::span<const Hit> actual);
 
 /// Primary rays of the scene's camera at a reduced size, with the same view.
 std::vector<Ray> small_camera_rays(const Scene& scene, int width, int height);

@@ -142,18 +142,7 @@ TEST(TriangleGrid, TracersMatchTheOracleFarFromTheOrigin) {
     for (const auto& [offset, scale] : {std::pair{Vec3{2e4f, -5e3f, 1e3f}, 1.0f},
                                         std::pair{Vec3{3e5f, 0, -3e5f}, 100.0f},
                                         std::pair{Vec3{0.25f, 0, 0}, 1e-3f}}) {
-        Triangles tris;
-        for (const IntersectTriangle& t : base.intersect) {
-            tris.push_back({t.v0 * scale + offset, (t.v0 + t.e1) * scale + offset,
-                            (t.v0 + t.e2) * scale + offset});
-        }
-        const FlatScene flat = testing::make_flat(tris);
-        std::vector<Ray> rays = base_rays;
-        for (Ray& r : rays) {
-            r.origin = r.origin * scale + offset;
-            r.tnear *= scale;
-            r.tfar *= scale;
-        }
+        const auto [flat, rays] = testing::moved_case(base, base_rays, offset, scale);
         std::vector<Hit> expected(rays.size()), dacrt(rays.size()), reference(rays.size());
         trace_oracle(flat, rays, expected);
         std::size_t hits = 0;

@@ -1,21 +1,22 @@
 #include "glint/model_loader.h"
 
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <poll.h>
-#include <signal.h>
 #include <sys/resource.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 
 #include "glint/ascii_ply.h"
 #include "model_stream.h"
@@ -27,8 +28,8 @@ namespace {
 
 Eigen::Matrix4f to_eigen(const aiMatrix4x4& m) {
     Eigen::Matrix4f e;
-    e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
-        m.d4;
+    e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2,
+        m.d3, m.d4;
     return e;
 }
 
@@ -37,8 +38,7 @@ Material convert_material(const aiMaterial& in) {
     aiString name;
     if (in.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) m.name = name.C_Str();
     aiColor3D color;
-    if (in.Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS)
-        m.base_color = {color.r, color.g, color.b};
+    if (in.Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS) m.base_color = {color.r, color.g, color.b};
     float value = 0;
     if (in.Get(AI_MATKEY_REFLECTIVITY, value) == AI_SUCCESS) m.reflectivity = value;
     if (in.Get(AI_MATKEY_METALLIC_FACTOR, value) == AI_SUCCESS) m.reflectivity = value;
@@ -65,8 +65,9 @@ Mesh convert_mesh(const aiMesh& in, const NumberFix& fix) {
     }
     if (in.mNormals) {
         m.normals.resize(in.mNumVertices);
-        for (unsigned i = 0; i < in.mNumVertices; ++i)
+        for (unsigned i = 0; i < in.mNumVertices; ++i) {
             m.normals[i] = normalize(fixed(in.mNormals[i]));
+        }
     }
     m.faces.reserve(in.mNumFaces);
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
@@ -90,6 +91,13 @@ void collect_instances(const aiScene& in, const aiNode& node, const Eigen::Matri
     }
 }
 
+std::string lowercase_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
 // Runs in the child: everything Assimp touches stays in this process.
 Scene import_with_assimp(const std::filesystem::path& path) {
     Assimp::Importer importer;
@@ -100,7 +108,7 @@ Scene import_with_assimp(const std::filesystem::path& path) {
     if ((in->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !in->mRootNode) {
         throw ModelError("the file holds no complete scene");
     }
-    const NumberFix fix = NumberFix::for_file(path);
+    const NumberFix fix = NumberFix::for_file(path, lowercase_extension(path));
     Scene scene;
     for (unsigned i = 0; i < in->mNumMeshes; ++i) {
         scene.meshes.push_back(convert_mesh(*in->mMeshes[i], fix));
@@ -164,17 +172,6 @@ std::string describe_signal(int sig) {
 
 }  // namespace
 
-namespace {
-
-std::string lowercase_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
-}  // namespace
-
 bool is_supported_model_extension(const std::filesystem::path& path) {
     const std::string ext = lowercase_extension(path);
     for (const char* ok : {".ply", ".obj", ".gltf", ".glb", ".stl", ".off"}) {
@@ -187,8 +184,7 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
     const std::string name = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw ModelError(name + ": no such file");
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw ModelError(name + ": not a regular file");
+    if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(name + ": not a regular file");
     if (!is_supported_model_extension(path)) {
         throw ModelError(name + ": unsupported model format '" + path.extension().string() +
                          "' (supported: .ply .obj .gltf .glb .stl .off)");
@@ -228,8 +224,7 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
             break;
         }
         pollfd pfd{fds[0], POLLIN, 0};
-        const int ready =
-            ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+        const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
         if (ready < 0 && errno == EINTR) continue;
         if (ready <= 0) continue;
         const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
@@ -271,10 +266,11 @@ Scene load_model(const std::filesystem::path& path, const ModelLoadOptions& opti
     try {
         for (Mesh& mesh : scene.meshes) {
             // Missing, zero or non-finite normals in the file: compute smooth ones instead.
-            const bool usable = mesh.normals.size() == mesh.positions.size() &&
-                                std::all_of(mesh.normals.begin(), mesh.normals.end(), [](Vec3 n) {
-                                    return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0);
-                                });
+            const bool usable =
+                mesh.normals.size() == mesh.positions.size() &&
+                std::all_of(mesh.normals.begin(), mesh.normals.end(), [](Vec3 n) {
+                    return is_finite(n) && (n.x != 0 || n.y != 0 || n.z != 0);
+                });
             if (!usable) compute_smooth_normals(mesh);
         }
         validate(scene);

@@ -18,13 +18,6 @@ namespace glint {
 
 namespace {
 
-std::string lowercase_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 // What fast_atoreal_move throws where Assimp would refuse a number (Assimp's own
 // DeadlyImportError is not exported by Debian's library).
 struct AssimpRefuses {
@@ -115,8 +108,7 @@ void for_each_number(const char* begin, const char* end, Each&& each) {
 
 }  // namespace
 
-NumberFix NumberFix::for_file(const std::filesystem::path& path) {
-    const std::string ext = lowercase_extension(path);
+NumberFix NumberFix::for_file(const std::filesystem::path& path, std::string_view ext) {
     if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") return {};
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open the file to read its numbers");

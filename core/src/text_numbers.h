@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,10 +29,10 @@ class NumberFix {
     /// The fix that changes nothing (binary files, glTF).
     NumberFix() = default;
 
-    /// The fix for the file at `path`: its numbers if Assimp reads it as text (.obj, .off,
-    /// a .ply whose format is ascii, an ASCII .stl), nothing otherwise. Throws
-    /// std::runtime_error if the file cannot be read.
-    static NumberFix for_file(const std::filesystem::path& path);
+    /// The fix for the file at `path` of format `extension` (lowercase, with its dot): its
+    /// numbers if Assimp reads it as text (.obj, .off, a .ply whose format is ascii, an
+    /// ASCII .stl), nothing otherwise. Throws std::runtime_error if the file cannot be read.
+    static NumberFix for_file(const std::filesystem::path& path, std::string_view extension);
 
     /// The float nearest the text of the number Assimp read as `assimp_value`, or
     /// `assimp_value` itself where no fix is known.
