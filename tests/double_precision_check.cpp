@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,19 +18,9 @@
 namespace glint::testing {
 namespace {
 
-struct D3 {
-    double x = 0, y = 0, z = 0;
-};
-D3 to_double(Vec3 v) { return {v.x, v.y, v.z}; }
-D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 cross(D3 a, D3 b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double length(D3 a) { return std::sqrt(dot(a, a)); }
-double max_abs(D3 a) { return std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}); }
+using V3 = Eigen::Vector3d;
+V3 to_double(Vec3 v) { return {v.x, v.y, v.z}; }
+double max_abs(const V3& a) { return a.cwiseAbs().maxCoeff(); }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -48,7 +39,7 @@ constexpr double kGrazingCosine = 1e-6;
 constexpr double kSliverSine = 1e-6;
 
 struct Triangle64 {
-    D3 v0, e1, e2;
+    V3 v0, e1, e2;
 };
 
 // What one ray does at one triangle.
@@ -59,7 +50,7 @@ struct Meeting {
 };
 
 struct Ray64 {
-    D3 o, d;
+    V3 o, d;
     double tnear, tfar;
 };
 
@@ -67,12 +58,10 @@ struct Ray64 {
 // the t interval inside it, or an empty one (first above second).
 std::pair<double, double> segment_in_box(const Ray64& r, const Triangle64& tri, double margin,
                                          double t0, double t1) {
-    const D3 a = tri.v0, b = tri.v0 + tri.e1, c = tri.v0 + tri.e2;
-    const double lo[3] = {std::min({a.x, b.x, c.x}) - margin, std::min({a.y, b.y, c.y}) - margin,
-                          std::min({a.z, b.z, c.z}) - margin};
-    const double hi[3] = {std::max({a.x, b.x, c.x}) + margin, std::max({a.y, b.y, c.y}) + margin,
-                          std::max({a.z, b.z, c.z}) + margin};
-    const double o[3] = {r.o.x, r.o.y, r.o.z}, d[3] = {r.d.x, r.d.y, r.d.z};
+    const V3 a = tri.v0, b = tri.v0 + tri.e1, c = tri.v0 + tri.e2;
+    const V3 lo = a.cwiseMin(b).cwiseMin(c).array() - margin;
+    const V3 hi = a.cwiseMax(b).cwiseMax(c).array() + margin;
+    const V3 &o = r.o, &d = r.d;
     for (int k = 0; k < 3; ++k) {
         if (d[k] == 0) {
             if (o[k] < lo[k] || o[k] > hi[k]) return {1, 0};
@@ -87,15 +76,15 @@ std::pair<double, double> segment_in_box(const Ray64& r, const Triangle64& tri, 
 }
 
 Meeting meet(const Ray64& r, const Triangle64& tri) {
-    const D3 n = cross(tri.e1, tri.e2);
-    const double area2 = length(n);
+    const V3 n = tri.e1.cross(tri.e2);
+    const double area2 = n.norm();
     if (area2 == 0) return {};  // zero area in double is zero area in float
-    const bool sliver = area2 <= kSliverSine * length(tri.e1) * length(tri.e2);
-    const D3 v1 = tri.v0 + tri.e1, v2 = tri.v0 + tri.e2;
+    const bool sliver = area2 <= kSliverSine * tri.e1.norm() * tri.e2.norm();
+    const V3 v1 = tri.v0 + tri.e1, v2 = tri.v0 + tri.e2;
     // The float test works on o - v0, e1 and e2 alone (each rounded relative to its own
     // size), so its errors scale with them, not with how far from the origin they are.
     const double magnitude = std::max({max_abs(r.o - tri.v0), max_abs(tri.e1), max_abs(tri.e2)});
-    const double cosine = std::fabs(dot(r.d, n)) / (area2 * length(r.d));
+    const double cosine = std::fabs(r.d.dot(n)) / (area2 * r.d.norm());
 
     Meeting m;
     if (cosine < kGrazingCosine || sliver) {
@@ -111,16 +100,16 @@ Meeting meet(const Ray64& r, const Triangle64& tri) {
         m.t_hi = t1;
         return m;
     }
-    const double t = dot(tri.v0 - r.o, n) / dot(r.d, n);
-    const D3 p = r.o + r.d * t;
+    const double t = (tri.v0 - r.o).dot(n) / r.d.dot(n);
+    const V3 p = r.o + r.d * t;
     const double eps = kRelativeTolerance * std::max(magnitude, max_abs(p - tri.v0));
     // An error of eps in the point along the ray is eps / cosine along it, and as much
     // across the triangle at worst.
-    const double t_slack = eps / (cosine * length(r.d));
+    const double t_slack = eps / (cosine * r.d.norm());
     const double across = eps / cosine + eps;
     // Signed distances of p from the three edges' lines, in the plane (positive inside).
-    const auto inside_by = [&](D3 a, D3 b) {
-        return dot(cross(b - a, p - a), n) / (area2 * length(b - a));
+    const auto inside_by = [&](const V3& a, const V3& b) {
+        return (b - a).cross(p - a).dot(n) / (area2 * (b - a).norm());
     };
     const double margin =
         std::min({inside_by(tri.v0, v1), inside_by(v1, v2), inside_by(v2, tri.v0)});
@@ -196,8 +185,8 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
         }
         const Meeting& m = meetings[given.prim];
         const Triangle64& tri = tris[given.prim];
-        const D3 named = tri.v0 + tri.e1 * given.u + tri.e2 * given.v;
-        const D3 reached = r.o + r.d * static_cast<double>(given.t);
+        const V3 named = tri.v0 + tri.e1 * given.u + tri.e2 * given.v;
+        const V3 reached = r.o + r.d * static_cast<double>(given.t);
         if (m.kind == Meeting::never) {
             wrong(i, "the ray does not meet that triangle within [tnear, tfar]");
         } else if (m.t_lo > nearest_sure) {
