@@ -149,10 +149,11 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const Hit& given = hits[i];
         if (!ray_is_traceable(rays[i])) {
-            if (given.is_hit())
+            if (given.is_hit()) {
                 wrong(i, "the ray cannot be traced, yet hits");
-            else
+            } else {
                 ++verdict.decided_misses;
+            }
             continue;
         }
         const Ray64 r{to_double(rays[i].origin), to_double(rays[i].direction), rays[i].tnear,
@@ -162,8 +163,9 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
         double nearest_sure = kInf;
         for (std::size_t k = 0; k < tris.size(); ++k) {
             meetings[k] = meet(r, tris[k]);
-            if (meetings[k].kind == Meeting::surely)
+            if (meetings[k].kind == Meeting::surely) {
                 nearest_sure = std::min(nearest_sure, meetings[k].t_hi);
+            }
         }
         std::size_t contenders = 0;
         for (const Meeting& m : meetings) {
@@ -171,12 +173,13 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
         }
 
         if (!given.is_hit()) {
-            if (nearest_sure < kInf)
+            if (nearest_sure < kInf) {
                 wrong(i, "a miss, yet the ray surely meets a triangle");
-            else if (contenders == 0)
+            } else if (contenders == 0) {
                 ++verdict.decided_misses;
-            else
+            } else {
                 ++verdict.undecided;
+            }
             continue;
         }
         if (given.prim >= tris.size()) {

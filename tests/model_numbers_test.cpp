@@ -113,8 +113,9 @@ void PrintTo(const Format& format, std::ostream* os) { *os << format.extension; 
 class TextModelNumbers : public ::testing::TestWithParam<Format> {};
 
 // Every corner of every face, against strtof of its text. A value that two tokens share in
-// Assimp's reading but that round apart keeps Assimp's (text_numbers.h): about 1 in 10,000
-// coordinates of 9 or more digits. Assimp alone reads 15% of these otherwise.
+// Assimp's reading but that round apart keeps Assimp's (text_numbers.h), which takes two
+// tokens of nine digits or more a few ulps apart: rare, hence the small allowance. Assimp
+// alone reads 15% of these coordinates otherwise.
 TEST_P(TextModelNumbers, CoordinatesAreTheNearestFloats) {
     const NumberedTriangles t = numbered_triangles(1000, 7);
     const auto dir = testing::fresh_temp_dir("model_numbers");
