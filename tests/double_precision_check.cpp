@@ -209,8 +209,9 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
     return verdict;
 }
 
-void expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray> rays,
-                                      std::size_t min_decided_hits, const std::string& where) {
+std::vector<Hit> expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray> rays,
+                                                  std::size_t min_decided_hits,
+                                                  const std::string& where) {
     std::vector<Hit> hits(rays.size());
     trace_dacrt(flat, rays, hits);
     const DoublePrecisionVerdict v = judge_in_double_precision(flat, rays, hits);
@@ -220,15 +221,15 @@ void expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray
     EXPECT_GE(v.decided_hits, min_decided_hits)
         << where << ": " << v.decided_hits << " decided hits, " << v.decided_misses
         << " decided misses, " << v.undecided << " undecided of " << v.rays;
+    return hits;
 }
 
 void expect_scene_right_in_double_precision(const Scene& scene, int width, int height,
                                             std::size_t min_secondary) {
     const FlatScene flat = flat_of(scene);
     const std::vector<Ray> primary = small_camera_rays(scene, width, height);
-    expect_right_in_double_precision(flat, primary, primary.size() * 9 / 10, "camera rays");
-    std::vector<Hit> hits(primary.size());
-    trace_dacrt(flat, primary, hits);
+    const std::vector<Hit> hits =
+        expect_right_in_double_precision(flat, primary, primary.size() * 9 / 10, "camera rays");
     for (const SecondaryKind kind : {SecondaryKind::reflect, SecondaryKind::diffuse}) {
         const std::vector<Ray> rays = secondary_rays(flat, primary, hits, kind, 5);
         const std::string where =

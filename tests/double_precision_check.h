@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "glint/flat_scene.h"
 #include "glint/ray.h"
@@ -40,9 +41,10 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
 
 /// Traces the rays with trace_dacrt and judges its hits: every answer right, and at least
 /// `min_decided_hits` of them hits that only one triangle could give, so that the case
-/// judges hits and not only misses and near calls. `where` names the case.
-void expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray> rays,
-                                      std::size_t min_decided_hits, const std::string& where);
+/// judges hits and not only misses and near calls. `where` names the case. Returns the hits.
+std::vector<Hit> expect_right_in_double_precision(const FlatScene& flat, std::span<const Ray> rays,
+                                                  std::size_t min_decided_hits,
+                                                  const std::string& where);
 
 /// The same on a scene's camera rays at width x height (9 in 10 of them decided hits, the
 /// room being closed) and on their reflection and diffuse rays (8 in 10, and at least

@@ -2,7 +2,6 @@
 // in every text format Assimp reads, though Assimp's own parser rounds many of them
 // otherwise.
 
-#include <assimp/fast_atof.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -20,17 +19,7 @@
 namespace glint {
 namespace {
 
-// fast_atoreal_move's error type: Debian's libassimp does not export its own.
-struct Refused {
-    template <typename... Parts>
-    explicit Refused(Parts&&...) {}
-};
-
-float assimp_reads(const std::string& token) {
-    float value = 0;
-    Assimp::fast_atoreal_move<float, Refused>(token.c_str(), value);
-    return value;
-}
+float assimp_reads(const std::string& token) { return assimp_reads_as_float(token.c_str()); }
 
 // Triangles of their own corners (corner k of face f is vertex 3f + k), each coordinate
 // written in one of several formats at one of several scales.

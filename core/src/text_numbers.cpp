@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -24,6 +25,17 @@ struct AssimpRefuses {
     template <typename... Parts>
     explicit AssimpRefuses(Parts&&...) {}
 };
+
+// What Assimp reads for a token as a Real, or false where it refuses the token.
+template <typename Real>
+bool assimp_reads(const char* token, Real& value) {
+    try {
+        Assimp::fast_atoreal_move<Real, AssimpRefuses>(token, value);
+        return true;
+    } catch (const AssimpRefuses&) {
+        return false;
+    }
+}
 
 bool is_space(char c) {
     return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
@@ -94,12 +106,8 @@ void for_each_number(const char* begin, const char* end, Each&& each) {
         if (error != std::errc{} || stop != p || !std::isfinite(nearest)) continue;
         float as_float = 0;
         double as_double = 0;
-        try {
-            Assimp::fast_atoreal_move<float, AssimpRefuses>(token, as_float);
-            Assimp::fast_atoreal_move<double, AssimpRefuses>(token, as_double);
-        } catch (const AssimpRefuses&) {
-            continue;  // Assimp refuses it: it gives no coordinate
-        }
+        // A token Assimp refuses gives no coordinate.
+        if (!assimp_reads(token, as_float) || !assimp_reads(token, as_double)) continue;
         each(TokenReads{std::bit_cast<std::uint32_t>(nearest),
                         {std::bit_cast<std::uint32_t>(as_float),
                          std::bit_cast<std::uint32_t>(static_cast<float>(as_double))}});
@@ -107,6 +115,11 @@ void for_each_number(const char* begin, const char* end, Each&& each) {
 }
 
 }  // namespace
+
+float assimp_reads_as_float(const char* token) {
+    float value = 0;
+    return assimp_reads(token, value) ? value : std::numeric_limits<float>::quiet_NaN();
+}
 
 NumberFix NumberFix::for_file(const std::filesystem::path& path, std::string_view ext) {
     if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") return {};

@@ -24,6 +24,10 @@
 
 namespace glint {
 
+/// What Assimp's text importers read for a number token that ends at white space or a NUL
+/// (fast_atoreal_move as a float), or NaN where Assimp would refuse it.
+float assimp_reads_as_float(const char* token);
+
 class NumberFix {
   public:
     /// The fix that changes nothing (binary files, glTF).
