@@ -8,6 +8,7 @@ add_executable(glint_bench
     filter_case.cpp
     kernel_cases.cpp
     leaf_case.cpp
+    line_transfer.cpp
     machine_ceiling.cpp
     machine_context.cpp
     paired_options.cpp

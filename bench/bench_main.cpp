@@ -26,6 +26,7 @@
 #include "embree_cases.h"
 #endif
 #include "kernel_cases.h"
+#include "line_transfer.h"
 #include "machine_ceiling.h"
 #include "machine_context.h"
 #include "paired_frames.h"
@@ -270,6 +271,7 @@ void register_all() {
             ->UseRealTime();
     }
     register_machine_ceiling(cores);
+    register_line_transfer();
     register_paired_options(cores);
     register_triangle_passes();
     for (const char* scene : scenes) {

@@ -17,6 +17,7 @@ expected=(
     "Flattening the full dragon (flatten/) at 1 / 2 threads: 8.00 ms / 5.00 ms"
     "| dragon-room:1/reflect/threads:2 | 80.0 ms | 42.0 ms | 1.90x |"
     "| embree-refit/dragon-room:1/reflect/threads:2 | 44.0 ms | 40.0 ms | 1.10x |"
+    "A cache line from one CPU to the other and back (machine-transfer/): 125 ns"
 )
 status=0
 for line in "${expected[@]}"; do

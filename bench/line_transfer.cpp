@@ -1,0 +1,99 @@
+// machine-transfer/round-trip: two threads, pinned to the process's first two CPUs, hand a
+// counter on its own cache line back and forth; the time of one hand-over and back is the
+// round trip (counter round_trip_ns, and the manual time of kTrips of them).
+
+#include "line_transfer.h"
+
+#include <benchmark/benchmark.h>
+#include <immintrin.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace glint::bench {
+namespace {
+
+constexpr int kTrips = 100'000;  // 6-35 ms an iteration here
+
+bool pin_to(int cpu) {
+    cpu_set_t only;
+    CPU_ZERO(&only);
+    CPU_SET(cpu, &only);
+    return pthread_setaffinity_np(pthread_self(), sizeof only, &only) == 0;
+}
+
+// The line handed over: the first CPU writes odd values, the second answers with the next.
+struct alignas(64) HandedLine {
+    std::atomic<std::uint64_t> value{0};
+};
+
+void BM_LineRoundTrip(benchmark::State& state) {
+    cpu_set_t allowed;
+    if (pthread_getaffinity_np(pthread_self(), sizeof allowed, &allowed) != 0) {
+        state.SkipWithError("pthread_getaffinity_np failed");
+        return;
+    }
+    std::vector<int> cpus;
+    for (int cpu = 0; cpu < CPU_SETSIZE && cpus.size() < 2; ++cpu) {
+        if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
+    }
+    if (cpus.size() < 2 || !pin_to(cpus[0])) {
+        pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+        state.SkipWithError("needs two CPUs to pin to");
+        return;
+    }
+    HandedLine line;
+    std::atomic<bool> stop{false};
+    std::atomic<bool> partner_pinned{true};
+    std::thread partner([&] {
+        if (!pin_to(cpus[1])) partner_pinned = false;
+        std::uint64_t answered = 0;
+        while (!stop.load(std::memory_order_relaxed)) {
+            const std::uint64_t v = line.value.load(std::memory_order_acquire);
+            if (v % 2 == 1 && v != answered) {
+                answered = v;
+                line.value.store(v + 1, std::memory_order_release);
+            } else {
+                _mm_pause();
+            }
+        }
+    });
+    std::uint64_t next = 1;
+    double seconds = 0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        for (int trip = 0; trip < kTrips; ++trip, next += 2) {
+            line.value.store(next, std::memory_order_release);
+            while (line.value.load(std::memory_order_acquire) != next + 1) _mm_pause();
+        }
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        seconds += s;
+        state.SetIterationTime(s);
+    }
+    stop = true;
+    partner.join();
+    pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+    if (!partner_pinned) {
+        state.SkipWithError("could not pin the second thread");
+        return;
+    }
+    const auto trips = static_cast<double>(state.iterations()) * kTrips;
+    if (trips > 0) state.counters["round_trip_ns"] = 1e9 * seconds / trips;
+}
+
+}  // namespace
+
+void register_line_transfer() {
+    benchmark::RegisterBenchmark("machine-transfer/round-trip", BM_LineRoundTrip)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->MinTime(0.5);
+}
+
+}  // namespace glint::bench
