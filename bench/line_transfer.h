@@ -1,10 +1,10 @@
 #pragma once
 // How long a cache line takes to go from one CPU to another and back (machine-transfer/).
 // The tracer's threads share one hit key per ray, and a key one thread wrote last must come
-// over before the other can lower it. On these virtual machines that round trip moves by 3x
-// from one spell to the next (the two virtual CPUs on nearer or farther host cores, it
-// seems), and the tracer's 2-thread frames with it, while the machine's own frames of
-// machine-speedup/, which share nothing, do not move.
+// over before the other can lower it. On these virtual machines that round trip takes three
+// to five times as long in some spells as in others (the two virtual CPUs on farther or
+// nearer host cores, it seems), and the tracer's 2-thread frames slow down with it, while
+// the machine's own frames of machine-speedup/, which share nothing, do not.
 
 namespace glint::bench {
 
