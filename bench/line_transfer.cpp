@@ -6,26 +6,20 @@
 
 #include <benchmark/benchmark.h>
 #include <immintrin.h>
-#include <pthread.h>
-#include <sched.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <thread>
 #include <vector>
+
+#include "cpu_affinity.h"
 
 namespace glint::bench {
 namespace {
 
 constexpr int kTrips = 100'000;  // 6-35 ms an iteration here
-
-bool pin_to(int cpu) {
-    cpu_set_t only;
-    CPU_ZERO(&only);
-    CPU_SET(cpu, &only);
-    return pthread_setaffinity_np(pthread_self(), sizeof only, &only) == 0;
-}
 
 // The line handed over: the first CPU writes odd values, the second answers with the next.
 struct alignas(64) HandedLine {
@@ -33,17 +27,10 @@ struct alignas(64) HandedLine {
 };
 
 void BM_LineRoundTrip(benchmark::State& state) {
-    cpu_set_t allowed;
-    if (pthread_getaffinity_np(pthread_self(), sizeof allowed, &allowed) != 0) {
-        state.SkipWithError("pthread_getaffinity_np failed");
-        return;
-    }
-    std::vector<int> cpus;
-    for (int cpu = 0; cpu < CPU_SETSIZE && cpus.size() < 2; ++cpu) {
-        if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
-    }
-    if (cpus.size() < 2 || !pin_to(cpus[0])) {
-        pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+    const std::optional<cpu_set_t> allowed = thread_affinity();
+    const std::vector<int> cpus = allowed ? cpus_of(*allowed) : std::vector<int>{};
+    if (cpus.size() < 2 || !pin_to_cpu(cpus[0])) {
+        if (allowed) set_thread_affinity(*allowed);
         state.SkipWithError("needs two CPUs to pin to");
         return;
     }
@@ -51,7 +38,7 @@ void BM_LineRoundTrip(benchmark::State& state) {
     std::atomic<bool> stop{false};
     std::atomic<bool> partner_pinned{true};
     std::thread partner([&] {
-        if (!pin_to(cpus[1])) partner_pinned = false;
+        if (!pin_to_cpu(cpus[1])) partner_pinned = false;
         std::uint64_t answered = 0;
         while (!stop.load(std::memory_order_relaxed)) {
             const std::uint64_t v = line.value.load(std::memory_order_acquire);
@@ -78,7 +65,7 @@ void BM_LineRoundTrip(benchmark::State& state) {
     }
     stop = true;
     partner.join();
-    pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+    set_thread_affinity(*allowed);
     if (!partner_pinned) {
         state.SkipWithError("could not pin the second thread");
         return;

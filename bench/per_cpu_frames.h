@@ -6,13 +6,13 @@
 // can give at most the CPUs' speeds summed over the fastest one's.
 
 #include <benchmark/benchmark.h>
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "cpu_affinity.h"
 
 namespace glint::bench {
 
@@ -23,27 +23,18 @@ namespace glint::bench {
 /// fastest's. The thread's affinity is restored at the end.
 template <typename Frame>
 void time_frames_per_cpu(benchmark::State& state, Frame&& frame) {
-    cpu_set_t allowed;
-    if (pthread_getaffinity_np(pthread_self(), sizeof allowed, &allowed) != 0) {
+    const std::optional<cpu_set_t> allowed = thread_affinity();
+    if (!allowed) {
         state.SkipWithError("pthread_getaffinity_np failed");
         return;
     }
-    std::vector<int> cpus;
-    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-        if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
-    }
-    const auto pin = [](const cpu_set_t& set) {
-        return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
-    };
+    const std::vector<int> cpus = cpus_of(*allowed);
     std::vector<double> seconds(cpus.size(), 0.0);
     for (auto _ : state) {
         double total = 0;
         for (std::size_t i = 0; i < cpus.size(); ++i) {
-            cpu_set_t only;
-            CPU_ZERO(&only);
-            CPU_SET(cpus[i], &only);
-            if (!pin(only)) {
-                pin(allowed);
+            if (!pin_to_cpu(cpus[i])) {
+                set_thread_affinity(*allowed);
                 state.SkipWithError("pthread_setaffinity_np failed");
                 return;
             }
@@ -57,7 +48,7 @@ void time_frames_per_cpu(benchmark::State& state, Frame&& frame) {
         }
         state.SetIterationTime(total / static_cast<double>(cpus.size()));
     }
-    pin(allowed);
+    set_thread_affinity(*allowed);
     if (state.iterations() == 0) return;
     const auto iterations = static_cast<double>(state.iterations());
     for (std::size_t i = 0; i < cpus.size(); ++i) {
