@@ -32,6 +32,7 @@ add_executable(glint_ab
     paired_builds.cpp
     tracer_build.cpp
     bench_scenes.cpp
+    line_transfer.cpp
     machine_context.cpp
 )
 target_link_libraries(glint_ab PRIVATE glint::core glint::flags benchmark::benchmark

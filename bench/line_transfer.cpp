@@ -10,7 +10,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <optional>
 #include <thread>
 #include <vector>
 
@@ -21,18 +20,37 @@ namespace {
 
 constexpr int kTrips = 100'000;  // 6-35 ms an iteration here
 
-// The line handed over: the first CPU writes odd values, the second answers with the next.
+// The line handed over: the calling thread writes odd values, the partner answers with the
+// next.
 struct alignas(64) HandedLine {
     std::atomic<std::uint64_t> value{0};
 };
 
 void BM_LineRoundTrip(benchmark::State& state) {
+    double nanoseconds = 0;
+    for (auto _ : state) {
+        const std::optional<double> trip = line_round_trip_ns(kTrips);
+        if (!trip) {
+            state.SkipWithError("needs two CPUs to pin two threads to");
+            return;
+        }
+        nanoseconds += *trip;
+        state.SetIterationTime(*trip * kTrips * 1e-9);
+    }
+    if (state.iterations() > 0) {
+        state.counters["round_trip_ns"] = nanoseconds / static_cast<double>(state.iterations());
+    }
+}
+
+}  // namespace
+
+std::optional<double> line_round_trip_ns(int trips) {
     const std::optional<cpu_set_t> allowed = thread_affinity();
-    const std::vector<int> cpus = allowed ? cpus_of(*allowed) : std::vector<int>{};
+    if (!allowed) return std::nullopt;
+    const std::vector<int> cpus = cpus_of(*allowed);
     if (cpus.size() < 2 || !pin_to_cpu(cpus[0])) {
-        if (allowed) set_thread_affinity(*allowed);
-        state.SkipWithError("needs two CPUs to pin to");
-        return;
+        set_thread_affinity(*allowed);
+        return std::nullopt;
     }
     HandedLine line;
     std::atomic<bool> stop{false};
@@ -50,31 +68,24 @@ void BM_LineRoundTrip(benchmark::State& state) {
             }
         }
     });
+    // One untimed trip first: the partner has started and sits on its CPU.
     std::uint64_t next = 1;
-    double seconds = 0;
-    for (auto _ : state) {
-        const auto start = std::chrono::steady_clock::now();
-        for (int trip = 0; trip < kTrips; ++trip, next += 2) {
-            line.value.store(next, std::memory_order_release);
-            while (line.value.load(std::memory_order_acquire) != next + 1) _mm_pause();
-        }
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        seconds += s;
-        state.SetIterationTime(s);
-    }
+    const auto trip = [&] {
+        line.value.store(next, std::memory_order_release);
+        while (line.value.load(std::memory_order_acquire) != next + 1) _mm_pause();
+        next += 2;
+    };
+    trip();
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < trips; ++i) trip();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stop = true;
     partner.join();
     set_thread_affinity(*allowed);
-    if (!partner_pinned) {
-        state.SkipWithError("could not pin the second thread");
-        return;
-    }
-    const auto trips = static_cast<double>(state.iterations()) * kTrips;
-    if (trips > 0) state.counters["round_trip_ns"] = 1e9 * seconds / trips;
+    if (!partner_pinned || trips <= 0) return std::nullopt;
+    return 1e9 * seconds / trips;
 }
-
-}  // namespace
 
 void register_line_transfer() {
     benchmark::RegisterBenchmark("machine-transfer/round-trip", BM_LineRoundTrip)

@@ -11,6 +11,9 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <optional>
+
+#include "line_transfer.h"
 
 namespace glint::bench {
 
@@ -57,13 +60,20 @@ PairedSeconds time_pairs(benchmark::State& state, First&& first, Second&& second
 }
 
 /// Sets counter `first_ms` to the first side's mean timed frame in milliseconds,
-/// `second_ms` to the second's, and `ratio` to the first side's total over the second's.
+/// `second_ms` to the second's, and `ratio` to the first side's total over the second's;
+/// and, where the machine has two CPUs to pin to, `round_trip_ns` to a cache line's round
+/// trip between them right after the frames (line_transfer.h): the spell they ran in, which
+/// can change within a run.
 inline void set_pair_counters(benchmark::State& state, const PairedSeconds& seconds,
                               const char* first_ms, const char* second_ms, const char* ratio) {
     const auto iterations = static_cast<double>(state.iterations());
     state.counters[first_ms] = 1e3 * seconds.first / iterations;
     state.counters[second_ms] = 1e3 * seconds.second / iterations;
     state.counters[ratio] = seconds.first / seconds.second;
+    constexpr int kTrips = 5000;  // 0.3-2 ms here
+    if (const std::optional<double> trip = line_round_trip_ns(kTrips)) {
+        state.counters["round_trip_ns"] = *trip;
+    }
 }
 
 /// time_pairs for thread scaling: `one()` is the 1-thread frame and `many()` the frame at

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # scripts/bench-tables on a hand-made glint_bench JSON (fixture.json): every table line it
-# must print, with the ratios computed from the medians. Two rows of the fixture must not
-# reach the tables: a mean that is not the median, after it (a reader keeping the last row
-# would take it), and an in-turn case, glint-vs-embree-refit/, whose name contains
-# embree-refit/'s, before that one (a reader matching anywhere in the name would take it).
+# must print, with the ratios computed from the medians (a paired case without a round trip
+# is a run from before that counter). Two rows of the fixture must not reach the tables: a
+# mean that is not the median, after it (a reader keeping the last row would take it), and
+# an in-turn case, glint-vs-embree-refit/, whose name contains embree-refit/'s, before that
+# one (a reader matching anywhere in the name would take it).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 out="$("$here/../../scripts/bench-tables" "$here/fixture.json")"
@@ -15,7 +16,8 @@ expected=(
     "| avx2 | 600 M | 6.00x | 1.60 G | 8.00x | 14.0 ms | 5.00x |"
     "| scalar | 100 M | 1.00x | 200 M | 1.00x | 70.0 ms | 1.00x |"
     "Flattening the full dragon (flatten/) at 1 / 2 threads: 8.00 ms / 5.00 ms"
-    "| dragon-room:1/reflect/threads:2 | 80.0 ms | 42.0 ms | 1.90x |"
+    "| dragon-room:1/reflect/threads:2 | 80.0 ms | 42.0 ms | 1.90x | 310 ns |"
+    "| machine-speedup/leaf/threads:2 | 54.0 ms | 27.0 ms | 2.00x | - |"
     "| embree-refit/dragon-room:1/reflect/threads:2 | 44.0 ms | 40.0 ms | 1.10x |"
     "A cache line from one CPU to the other and back (machine-transfer/): 125 ns"
 )
