@@ -6,6 +6,7 @@
 // can give at most the CPUs' speeds summed over the fastest one's.
 
 #include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <chrono>
 #include <optional>
