@@ -50,6 +50,7 @@
 #include "dacrt_split.h"
 #include "dacrt_with_kernels.h"
 #include "hit_key.h"
+#include "key_window.h"
 #include "simd/kernels.h"
 #include "task_sync.h"
 
@@ -179,6 +180,7 @@ public:
             total.chunked_splits += s->stats.chunked_splits;
             total.copied_splits += s->stats.copied_splits;
             total.most_copied = std::max(total.most_copied, s->stats.most_copied);
+            total.window_leaves += s->stats.window_leaves;
         }
         return total;
     }
@@ -237,17 +239,18 @@ public:
     /// on that axis (simd::ordering_centre). `scratch` belongs to this
     /// task until it returns. `may_discard`: whether nothing reads the caller's stream after
     /// this node, so that the node may drop the rays neither child keeps; true only when
-    /// every node above that shares the stream split it in one pass (see below).
+    /// every node above that shares the stream split it in one pass (see below). `alone`:
+    /// whether no other task can run meanwhile (no split above forked).
     void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  simd::RayStream rays, const simd::BelowCentre& below_centre,
-                 std::size_t depth, TaskScratch& scratch, bool may_discard) {
+                 std::size_t depth, TaskScratch& scratch, bool may_discard, bool alone) {
         DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
         if (rays.size == 0 || tri_count == 0) return;
         if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles ||
             cheaper_as_leaf(rays.size, tri_count)) {
-            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch);
+            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch, false);
             return;
         }
 
@@ -265,17 +268,19 @@ public:
         const NodeBounds& far_bounds = left_first ? split.right : split.left;
         const Aabb near_box = scene_.grid.world_box(near_bounds.box);
         const Aabb far_box = scene_.grid.world_box(far_bounds.box);
+        const std::size_t near_begin = left_first ? tri_begin : tri_mid;
+        const std::size_t near_end = left_first ? tri_mid : tri_end;
+        const std::size_t far_begin = left_first ? tri_mid : tri_begin;
+        const std::size_t far_end = left_first ? tri_end : tri_mid;
         const auto near_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
-                                    TaskScratch& task, bool discard) {
-            recurse(left_first ? tri_begin : tri_mid, left_first ? tri_mid : tri_end,
-                    split.array, near_bounds, stream.first(kept.count), kept.below_centre,
-                    depth + 1, task, discard);
+                                    TaskScratch& task, bool discard, bool child_alone) {
+            recurse(near_begin, near_end, split.array, near_bounds, stream.first(kept.count),
+                    kept.below_centre, depth + 1, task, discard, child_alone);
         };
         const auto far_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
-                                   TaskScratch& task, bool discard) {
-            recurse(left_first ? tri_mid : tri_begin, left_first ? tri_end : tri_mid,
-                    split.array, far_bounds, stream.first(kept.count), kept.below_centre,
-                    depth + 1, task, discard);
+                                   TaskScratch& task, bool discard, bool child_alone) {
+            recurse(far_begin, far_end, split.array, far_bounds, stream.first(kept.count),
+                    kept.below_centre, depth + 1, task, discard, child_alone);
         };
 
         const bool spawn = may_discard && depth < options_.parallel_max_depth &&
@@ -296,9 +301,9 @@ public:
             scratch.copies_held += rays.size;
             ++stats.copied_splits;
             stats.most_copied = std::max(stats.most_copied, scratch.copies_held);
-            near_child(rays, filtered.near, scratch, true);
+            near_child(rays, filtered.near, scratch, true, alone);
             lower_tfar_to_keys(far_rays.first(filtered.far.count));
-            far_child(far_rays, filtered.far, scratch, true);
+            far_child(far_rays, filtered.far, scratch, true, alone);
             scratch.copies_held -= rays.size;
             return;
         }
@@ -309,10 +314,10 @@ public:
             const simd::RayStream dropped = scratch.dropped.view(rays.size);
             const simd::FilterResult near =
                 kernels_.partition(rays, starts_.floor, near_box, box_margin(near_box), dropped);
-            near_child(rays, near, scratch, false);
+            near_child(rays, near, scratch, false, alone);
             const simd::FilterResult far =
                 kernels_.partition(rays, starts_.floor, far_box, box_margin(far_box), dropped);
-            far_child(rays, far, scratch, false);
+            far_child(rays, far, scratch, false, alone);
             return;
         }
         // Parallel: one pass filters for both children; the far child traces its own copy
@@ -344,18 +349,52 @@ public:
         // a serial node. A key's t is the ray's tfar or a hit some pair gives, never nearer
         // than the closest hit, so the flag only decides how much is culled, never what is
         // found.
-        std::atomic<bool> near_done{false};
-        fork_join(
-            [&] {
-                near_child(near_rays, filtered.near, scratch, true);
-                near_done.store(true, std::memory_order_relaxed);
-            },
-            [&] {
-                if (near_done.load(std::memory_order_relaxed)) {
-                    lower_tfar_to_keys(far_rays.first(filtered.far.count));
-                }
-                far_child(far_rays, filtered.far, far_scratch, true);
-            });
+        // A child that is one leaf of many rays, where no other task runs (at the root: the
+        // large triangles of a room, which every ray tests), is traced on this thread in a
+        // key window (key_window.h), and the other child is offered to the other threads.
+        const bool near_in_window =
+            alone && window_leaf(filtered.near.count, near_end - near_begin);
+        const bool far_in_window =
+            alone && !near_in_window && window_leaf(filtered.far.count, far_end - far_begin);
+        if (near_in_window || far_in_window) {
+            ++stats.window_leaves;
+            key_window_.open();
+            std::atomic<bool> leaf_done{false};
+            fork_join(
+                [&] {
+                    if (near_in_window) {
+                        leaf_in_window(splitter_.range(split.array, near_begin, near_end),
+                                       near_rays.first(filtered.near.count), scratch);
+                    } else {
+                        leaf_in_window(splitter_.range(split.array, far_begin, far_end),
+                                       far_rays.first(filtered.far.count), far_scratch);
+                    }
+                    leaf_done.store(true, std::memory_order_relaxed);
+                },
+                [&] {
+                    const bool after_leaf = leaf_done.load(std::memory_order_relaxed);
+                    if (near_in_window) {
+                        if (after_leaf) lower_tfar_to_keys(far_rays.first(filtered.far.count));
+                        far_child(far_rays, filtered.far, far_scratch, true, false);
+                    } else {
+                        if (after_leaf) lower_tfar_to_keys(near_rays.first(filtered.near.count));
+                        near_child(near_rays, filtered.near, scratch, true, false);
+                    }
+                });
+        } else {
+            std::atomic<bool> near_done{false};
+            fork_join(
+                [&] {
+                    near_child(near_rays, filtered.near, scratch, true, false);
+                    near_done.store(true, std::memory_order_relaxed);
+                },
+                [&] {
+                    if (near_done.load(std::memory_order_relaxed)) {
+                        lower_tfar_to_keys(far_rays.first(filtered.far.count));
+                    }
+                    far_child(far_rays, filtered.far, far_scratch, true, false);
+                });
+        }
         pool_.release(far_scratch);
         if (near_scratch) pool_.release(*near_scratch);
     }
@@ -432,7 +471,34 @@ private:
         }
     }
 
-    void leaf(std::span<const Triangle> triangles, simd::RayStream rays, TaskScratch& scratch) {
+    /// Whether a child of `rays` rays and `triangles` triangles is one leaf with rays enough
+    /// for a key window: as many as a split in chunks takes (DacrtOptions::
+    /// parallel_split_min_rays).
+    bool window_leaf(std::size_t rays, std::size_t triangles) const {
+        return !one_thread_ && rays >= options_.parallel_split_min_rays &&
+               (rays <= options_.leaf_max_rays || triangles <= options_.leaf_max_triangles ||
+                cheaper_as_leaf(rays, triangles));
+    }
+
+    /// A leaf whose keys this task alone writes while key_window_ is open: its rays in
+    /// batches of kSplitChunk, each lowering its keys plainly until another task asks to
+    /// write keys too, and with compare-and-swaps after that.
+    void leaf_in_window(std::span<const Triangle> triangles, simd::RayStream rays,
+                        TaskScratch& scratch) {
+        bool plain = true;
+        for (std::size_t begin = 0; begin < rays.size; begin += kSplitChunk) {
+            simd::RayStream batch;
+            for (int f = 0; f < simd::kRayFields; ++f) batch.fields[f] = rays.fields[f] + begin;
+            batch.size = std::min(rays.size - begin, kSplitChunk);
+            plain = plain && key_window_.owner_keeps_open();
+            leaf(triangles, batch, scratch, plain);
+        }
+        if (plain) key_window_.owner_closes();
+    }
+
+    /// `plain_keys`: whether no other task can write these rays' keys meanwhile.
+    void leaf(std::span<const Triangle> triangles, simd::RayStream rays, TaskScratch& scratch,
+              bool plain_keys) {
         ++scratch.stats.leaves;
         scratch.stats.pair_tests += rays.size * triangles.size();
         // The kernel starts from the record's bound, not the shared key: a candidate it keeps
@@ -446,16 +512,19 @@ private:
                                             ? kernels_.leaf_triangle_lanes
                                             : kernels_.leaf;
         kernel(rays, starts_, triangles, scene_.intersect.data(), best);
+        const bool plain = one_thread_ || plain_keys;
+        if (!plain) key_window_.wait_until_closed();
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;
             std::atomic<std::uint64_t>& key = keys_[rays.ray_id(i)];
             const std::uint64_t mine = hit_key(best.t[i], prim);
             // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
-            // With one thread nothing writes meanwhile, and a plain store gives the same key
-            // without the locked instruction (7-13% of dragon-room:4's primary frame).
+            // Where nothing writes meanwhile (one thread, or a key window), a plain store
+            // gives the same key without the locked instruction (7-13% of dragon-room:4's
+            // primary frame at one thread).
             std::uint64_t current = key.load(std::memory_order_relaxed);
-            if (one_thread_) {
+            if (plain) {
                 if (mine < current) key.store(mine, std::memory_order_relaxed);
             } else {
                 while (mine < current &&
@@ -475,6 +544,7 @@ private:
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
     const bool one_thread_;  // no other task can run while one does
+    KeyWindow key_window_;
     const std::size_t chunked_split_depth_;  // splits above this depth may run in chunks
 
     static constexpr std::size_t kSplitChunk = 8192;  // rays: fixed, like every work split
@@ -553,7 +623,7 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     root.task_rays = rays.size();
     root.copies_held = 0;
     tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.below_centre, 0, root,
-                   true);
+                   true, true);
 
     // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that
     // are no hits: the leaves test moller_trumbore_candidate, which keeps a t whose point

@@ -123,6 +123,7 @@ struct DacrtStats {
     std::size_t chunked_splits = 0;  // splits whose rays were filtered in parallel chunks
     std::size_t copied_splits = 0;   // splits that copied without spawning (serial_copy_factor)
     std::size_t most_copied = 0;     // the most rays a task held copied by such splits at once
+    std::size_t window_leaves = 0;   // leaves traced in a key window (plain key stores)
 };
 
 /// The thesis's serial tracer, as written: traces every ray; hits.size() must equal
