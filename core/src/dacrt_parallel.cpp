@@ -350,8 +350,8 @@ public:
         // than the closest hit, so the flag only decides how much is culled, never what is
         // found.
         // A child that is one leaf of many rays, where no other task runs (at the root: the
-        // large triangles of a room, which every ray tests), is traced on this thread in a
-        // key window (key_window.h), and the other child is offered to the other threads.
+        // large triangles of a room, which every ray tests), lowers its keys plainly in a
+        // key window (key_window.h) until the other child's tasks write keys too.
         const bool near_in_window =
             alone && window_leaf(filtered.near.count, near_end - near_begin);
         const bool far_in_window =
@@ -359,42 +359,29 @@ public:
         if (near_in_window || far_in_window) {
             ++stats.window_leaves;
             key_window_.open();
-            std::atomic<bool> leaf_done{false};
-            fork_join(
-                [&] {
-                    if (near_in_window) {
-                        leaf_in_window(splitter_.range(split.array, near_begin, near_end),
-                                       near_rays.first(filtered.near.count), scratch);
-                    } else {
-                        leaf_in_window(splitter_.range(split.array, far_begin, far_end),
-                                       far_rays.first(filtered.far.count), far_scratch);
-                    }
-                    leaf_done.store(true, std::memory_order_relaxed);
-                },
-                [&] {
-                    const bool after_leaf = leaf_done.load(std::memory_order_relaxed);
-                    if (near_in_window) {
-                        if (after_leaf) lower_tfar_to_keys(far_rays.first(filtered.far.count));
-                        far_child(far_rays, filtered.far, far_scratch, true, false);
-                    } else {
-                        if (after_leaf) lower_tfar_to_keys(near_rays.first(filtered.near.count));
-                        near_child(near_rays, filtered.near, scratch, true, false);
-                    }
-                });
-        } else {
-            std::atomic<bool> near_done{false};
-            fork_join(
-                [&] {
-                    near_child(near_rays, filtered.near, scratch, true, false);
-                    near_done.store(true, std::memory_order_relaxed);
-                },
-                [&] {
-                    if (near_done.load(std::memory_order_relaxed)) {
-                        lower_tfar_to_keys(far_rays.first(filtered.far.count));
-                    }
-                    far_child(far_rays, filtered.far, far_scratch, true, false);
-                });
         }
+        std::atomic<bool> near_done{false};
+        fork_join(
+            [&] {
+                if (near_in_window) {
+                    leaf_in_window(splitter_.range(split.array, near_begin, near_end),
+                                   near_rays.first(filtered.near.count), scratch, depth + 1);
+                } else {
+                    near_child(near_rays, filtered.near, scratch, true, false);
+                }
+                near_done.store(true, std::memory_order_relaxed);
+            },
+            [&] {
+                if (near_done.load(std::memory_order_relaxed)) {
+                    lower_tfar_to_keys(far_rays.first(filtered.far.count));
+                }
+                if (far_in_window) {
+                    leaf_in_window(splitter_.range(split.array, far_begin, far_end),
+                                   far_rays.first(filtered.far.count), far_scratch, depth + 1);
+                } else {
+                    far_child(far_rays, filtered.far, far_scratch, true, false);
+                }
+            });
         pool_.release(far_scratch);
         if (near_scratch) pool_.release(*near_scratch);
     }
@@ -480,12 +467,12 @@ private:
                 cheaper_as_leaf(rays, triangles));
     }
 
-    /// A leaf whose keys this task alone writes while key_window_ is open: its rays in
-    /// batches of kSplitChunk, each lowering its keys plainly until another task asks to
-    /// write keys too, and with compare-and-swaps after that.
+    /// The leaf that owns key_window_, at `depth`: its rays in batches of kSplitChunk, each
+    /// lowering its keys plainly while the window stays open, with compare-and-swaps after.
     void leaf_in_window(std::span<const Triangle> triangles, simd::RayStream rays,
-                        TaskScratch& scratch) {
-        bool plain = true;
+                        TaskScratch& scratch, std::size_t depth) {
+        scratch.stats.max_depth = std::max(scratch.stats.max_depth, depth);
+        bool plain = key_window_.owner_starts();
         for (std::size_t begin = 0; begin < rays.size; begin += kSplitChunk) {
             simd::RayStream batch;
             for (int f = 0; f < simd::kRayFields; ++f) batch.fields[f] = rays.fields[f] + begin;

@@ -25,9 +25,17 @@ namespace glint {
 
 class KeyWindow {
 public:
-    /// Opens the window for the task that runs next on this thread: call only while no other
-    /// task can be writing a key (the fork that starts another task orders this before it).
-    void open() { state_.store(kOpen, std::memory_order_relaxed); }
+    /// Readies the window for one task, its owner: call only while no other task can be
+    /// writing a key (before the fork that starts the owner and the others).
+    void open() { state_.store(kReady, std::memory_order_relaxed); }
+
+    /// The owner, as it starts: whether it holds the window. It does not when another task
+    /// wrote a key first (and so closed the window unused).
+    bool owner_starts() {
+        int ready = kReady;
+        return state_.compare_exchange_strong(ready, kHeld, std::memory_order_acquire,
+                                              std::memory_order_relaxed);
+    }
 
     /// The owner, between batches of key writes: whether it may go on writing keys plainly.
     /// When another task has asked, the window closes here and this returns false: the
@@ -38,16 +46,22 @@ public:
         return false;
     }
 
-    /// The owner, when done, if the window is still open.
+    /// The owner, when done, if it still holds the window.
     void owner_closes() { state_.store(kClosed, std::memory_order_release); }
 
-    /// Any task but the owner, before it writes a key: returns when the window is closed,
-    /// asking the owner to close it if it is open. The owner checks between batches of a few
-    /// thousand rays, so the wait is microseconds, and at most once a window.
+    /// Any task but the owner, before it writes a key: returns when the window is closed. A
+    /// window the owner has not taken yet closes at once; one it holds, when the owner next
+    /// checks (between batches of a few thousand rays: microseconds, once a window).
     void wait_until_closed() {
-        if (state_.load(std::memory_order_acquire) == kClosed) return;
-        int open = kOpen;
-        state_.compare_exchange_strong(open, kCloseAsked, std::memory_order_acq_rel);
+        int state = state_.load(std::memory_order_acquire);
+        if (state == kClosed) return;
+        if (state == kReady &&
+            state_.compare_exchange_strong(state, kClosed, std::memory_order_acq_rel)) {
+            return;
+        }
+        if (state == kHeld) {
+            state_.compare_exchange_strong(state, kCloseAsked, std::memory_order_acq_rel);
+        }
         for (int spins = 0; state_.load(std::memory_order_acquire) != kClosed; ++spins) {
             if (spins < kSpinsBeforeYield) {
                 _mm_pause();
@@ -58,7 +72,7 @@ public:
     }
 
 private:
-    static constexpr int kClosed = 0, kOpen = 1, kCloseAsked = 2;
+    static constexpr int kClosed = 0, kReady = 1, kHeld = 2, kCloseAsked = 3;
     static constexpr int kSpinsBeforeYield = 256;
     std::atomic<int> state_{kClosed};
 };
