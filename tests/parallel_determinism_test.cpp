@@ -140,6 +140,43 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
     }
 }
 
+// The default scene's root splits off the room's large triangles, a leaf that nearly every
+// ray tests: where other threads may run, that leaf lowers its keys with plain stores in a
+// key window (key_window.h) until the other child's tasks write keys. Its answers are the
+// reference's for any thread count, also with the window's leaf and the other child's
+// first leaves small enough to meet (eager spawning), and no window opens at one thread.
+TEST(ParallelDacrt, KeyWindowsChangeNothing) {
+    const Scene scene = make_default_scene();
+    const FlatScene flat = testing::flat_of(scene);
+    const auto primary = testing::small_camera_rays(scene, 256, 144);
+    std::vector<Hit> primary_reference(primary.size());
+    trace_dacrt_reference(flat, primary, primary_reference);
+    const auto reflect =
+        secondary_rays(flat, primary, primary_reference, SecondaryKind::reflect, 0);
+    std::vector<Hit> reflect_reference(reflect.size());
+    trace_dacrt_reference(flat, reflect, reflect_reference);
+    for (int threads : {1, 2, 3, 8, 17}) {
+        for (const DacrtOptions& options : {DacrtOptions{}, eager_spawning()}) {
+            for (const auto& [rays, reference] :
+                 {std::pair{&primary, &primary_reference}, std::pair{&reflect, &reflect_reference}}) {
+                std::vector<Hit> hits(rays->size());
+                DacrtStats stats;
+                int usable = 0;
+                tbb::task_arena arena(threads);
+                arena.execute([&] {
+                    stats = trace_dacrt(flat, *rays, hits, options);
+                    usable = task_threads();
+                });
+                const bool window_size = rays->size() >= options.parallel_split_min_rays;
+                EXPECT_TRUE(testing::hits_identical(*reference, hits))
+                    << threads << " threads, " << rays->size() << " rays";
+                EXPECT_EQ(stats.window_leaves > 0, usable > 1 && window_size)
+                    << threads << " threads, " << rays->size() << " rays";
+            }
+        }
+    }
+}
+
 // Degenerate scenes: every centroid equal, or every triangle huge and nested, so no split
 // separates anything. The depth stays bounded and the answers exact. Every ray passes both
 // children's boxes, so the splits that copy rays would hold a copy of every ray per level:

@@ -12,6 +12,11 @@
 //    which any task lowers with an atomic min. The lexicographic order of that key is the
 //    tie rule (smaller t, then smaller id), so the final key is the minimum over all tested
 //    pairs whatever the schedule: no merge step, no locks.
+//  - Where no other task can run (below the root, until a split forks), a child that is one
+//    leaf of many rays (a room's large triangles, which the root splits off and every ray
+//    tests) lowers its keys with plain stores in a key window (key_window.h), while the
+//    other child's tasks split their triangles and rays, which writes no key; the first of
+//    them to reach a leaf has the window closed first, and the leaf goes on with atomics.
 //  - A split that runs its children in parallel filters for both in one pass and gives the
 //    far child its own copy of its rays (the near child permutes the parent's stream
 //    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to

@@ -3,18 +3,18 @@
 // compare-and-swaps (dacrt_parallel.cpp). Every other task asks the window to close before
 // it writes a key, and waits until it has.
 //
-// Why: a compare-and-swap is a locked instruction, and the core waits for it; a plain load
-// and store do not stall the core, and the core overlaps them. The parallel tracer's root
-// often splits off a leaf that every ray tests (a room's large triangles, which the midpoint
-// split isolates), and that leaf lowers a key for nearly every ray: on the full dragon's
-// 921,600 primary rays it took 2.3 times as long at two threads, with compare-and-swaps, as
-// at one, with plain stores, while the other thread split the rest of the scene (which
-// writes no key). In a window it runs at the one-thread speed until the other thread
-// reaches its first leaf.
+// Why: a compare-and-swap is a locked instruction, which the core waits for, where it
+// overlaps plain loads and stores with the work around them. The parallel tracer's root
+// often splits off a leaf that nearly every ray tests (a room's large triangles, which the
+// midpoint split isolates), and that leaf lowers a key for nearly every ray: on the full
+// dragon's 921,600 primary rays, perf put most of a 2-thread frame's extra time in
+// compare-and-swaps, nearly all of them that leaf's, while the other thread split the rest
+// of the scene, which writes no key. In a window the leaf runs as at one thread until the other thread reaches
+// its first leaf (docs/tracer.md, "Key windows").
 //
-// Only a task that runs while no other task can write keys may open a window (at the fork
-// that starts the other child): a task that already writes keys with compare-and-swaps
-// would not see it open.
+// A window opens only while no other task can be writing keys (just before the fork that
+// starts its owner and the other child's tasks): a task in the middle of its
+// compare-and-swaps would not see it open.
 
 #include <immintrin.h>
 

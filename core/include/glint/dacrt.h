@@ -78,6 +78,9 @@ struct DacrtOptions {
     /// filter but puts the idle threads to work; its streams are the one-pass filter's, to
     /// the bit, so neither this nor the thread count changes any answer. Those splits copy
     /// the near child's rays too: at most log2(threads) x rays x 32 bytes more memory.
+    /// A child of a spawning split where no other task runs (the root's) that is one leaf
+    /// of at least this many rays lowers their keys with plain stores until the other
+    /// child's tasks write keys (a key window, docs/tracer.md); that changes no answer either.
     std::size_t parallel_split_min_rays = std::size_t{1} << 15;
     /// A split that does not spawn filters its stream in place twice, as the thesis does:
     /// for the near child, keeping the other rays behind them, then again for the far child
