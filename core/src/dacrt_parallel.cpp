@@ -348,12 +348,6 @@ public:
         assert(scratch.copies_held == 0 && far_scratch.copies_held == 0);
         scratch.task_rays = filtered.near.count;
         far_scratch.task_rays = filtered.far.count;
-        // The far child's copy was filtered before the near child found any hit. If it starts
-        // after the near child is done (on this thread, unless another took it at once), its
-        // bounds are lowered to the keys first, so that the near child's hits cull it as in
-        // a serial node. A key's t is the ray's tfar or a hit some pair gives, never nearer
-        // than the closest hit, so the flag only decides how much is culled, never what is
-        // found.
         // A child that is one leaf of many rays, where no other task runs (at the root: the
         // large triangles of a room, which every ray tests), lowers its keys plainly in a
         // key window (key_window.h) until the other child's tasks write keys too.
@@ -365,6 +359,12 @@ public:
             ++stats.window_leaves;
             key_window_.open();
         }
+        // The far child's copy was filtered before the near child found any hit. If it starts
+        // after the near child is done (on this thread, unless another took it at once), its
+        // bounds are lowered to the keys first, so that the near child's hits cull it as in
+        // a serial node. A key's t is the ray's tfar or a hit some pair gives, never nearer
+        // than the closest hit, so the flag only decides how much is culled, never what is
+        // found.
         std::atomic<bool> near_done{false};
         fork_join(
             [&] {
