@@ -47,13 +47,15 @@ DacrtOptions in_place() {
     return o;
 }
 
-// Spawn at every node that has two rays, and split in chunks wherever the threads allow:
-// the most concurrency a small case can have.
+// Spawn at every node that has two rays, split in chunks wherever the threads allow, and
+// open a key window for every leaf that may have one: the most concurrency a small case
+// can have.
 DacrtOptions eager_spawning() {
     DacrtOptions o;
     o.parallel_min_work = 1;
     o.parallel_min_rays = 2;
     o.parallel_split_min_rays = 2;
+    o.window_min_rays = 2;
     return o;
 }
 
@@ -167,7 +169,7 @@ TEST(ParallelDacrt, KeyWindowsChangeNothing) {
                     stats = trace_dacrt(flat, *rays, hits, options);
                     usable = task_threads();
                 });
-                const bool window_size = rays->size() >= options.parallel_split_min_rays;
+                const bool window_size = rays->size() >= options.window_min_rays;
                 EXPECT_TRUE(testing::hits_identical(*reference, hits))
                     << threads << " threads, " << rays->size() << " rays";
                 EXPECT_EQ(stats.window_leaves > 0, usable > 1 && window_size)

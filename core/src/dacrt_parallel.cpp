@@ -464,10 +464,9 @@ private:
     }
 
     /// Whether a child of `rays` rays and `triangles` triangles is one leaf with rays enough
-    /// for a key window: as many as a split in chunks takes (DacrtOptions::
-    /// parallel_split_min_rays).
+    /// for a key window (DacrtOptions::window_min_rays).
     bool window_leaf(std::size_t rays, std::size_t triangles) const {
-        return !one_thread_ && rays >= options_.parallel_split_min_rays &&
+        return !one_thread_ && rays >= options_.window_min_rays &&
                (rays <= options_.leaf_max_rays || triangles <= options_.leaf_max_triangles ||
                 cheaper_as_leaf(rays, triangles));
     }

@@ -78,9 +78,6 @@ struct DacrtOptions {
     /// filter but puts the idle threads to work; its streams are the one-pass filter's, to
     /// the bit, so neither this nor the thread count changes any answer. Those splits copy
     /// the near child's rays too: at most log2(threads) x rays x 32 bytes more memory.
-    /// A child of a spawning split where no other task runs (the root's) that is one leaf
-    /// of at least this many rays lowers their keys with plain stores until the other
-    /// child's tasks write keys (a key window, docs/tracer.md); that changes no answer either.
     std::size_t parallel_split_min_rays = std::size_t{1} << 15;
     /// A split that does not spawn filters its stream in place twice, as the thesis does:
     /// for the near child, keeping the other rays behind them, then again for the far child
@@ -114,6 +111,13 @@ struct DacrtOptions {
     /// this plus log2(triangles) whatever the scene (an unbalanced SAH split could otherwise
     /// peel one triangle per level).
     std::size_t balanced_below_depth = 48;
+
+    /// trace_dacrt only, at more than one thread: a child of a spawning split with no fork
+    /// above it (the root's) that is one leaf of at least this many rays lowers their keys
+    /// with plain stores instead of compare-and-swaps until the other child's tasks write
+    /// keys (a key window, docs/tracer.md, "Key windows"). It changes no answer. (Last in
+    /// the struct, so that scripts/ab-builds can still pass these options to older builds.)
+    std::size_t window_min_rays = std::size_t{1} << 15;
 };
 
 /// Per-call counters, for benchmarks and tests of the recursion itself.
