@@ -159,8 +159,8 @@ TEST(ParallelDacrt, KeyWindowsChangeNothing) {
     trace_dacrt_reference(flat, reflect, reflect_reference);
     for (int threads : {1, 2, 3, 8, 17}) {
         for (const DacrtOptions& options : {DacrtOptions{}, eager_spawning()}) {
-            for (const auto& [rays, reference] :
-                 {std::pair{&primary, &primary_reference}, std::pair{&reflect, &reflect_reference}}) {
+            for (const auto& [rays, reference] : {std::pair{&primary, &primary_reference},
+                                                  std::pair{&reflect, &reflect_reference}}) {
                 std::vector<Hit> hits(rays->size());
                 DacrtStats stats;
                 int usable = 0;

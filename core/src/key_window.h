@@ -9,8 +9,8 @@
 // midpoint split isolates), and that leaf lowers a key for nearly every ray: on the full
 // dragon's 921,600 primary rays, perf put most of a 2-thread frame's extra time in
 // compare-and-swaps, nearly all of them that leaf's, while the other thread split the rest
-// of the scene, which writes no key. In a window the leaf runs as at one thread until the other thread reaches
-// its first leaf (docs/tracer.md, "Key windows").
+// of the scene, which writes no key. In a window the leaf runs as at one thread until the
+// other thread reaches its first leaf (docs/tracer.md, "Key windows").
 //
 // A window opens only while no other task can be writing keys (just before the fork that
 // starts its owner and the other child's tasks): a task in the middle of its
