@@ -476,15 +476,13 @@ private:
     void leaf_in_window(std::span<const Triangle> triangles, simd::RayStream rays,
                         TaskScratch& scratch, std::size_t depth) {
         scratch.stats.max_depth = std::max(scratch.stats.max_depth, depth);
-        bool plain = key_window_.owner_starts();
+        KeyWindow::Owner owner(key_window_);
         for (std::size_t begin = 0; begin < rays.size; begin += kSplitChunk) {
             simd::RayStream batch;
             for (int f = 0; f < simd::kRayFields; ++f) batch.fields[f] = rays.fields[f] + begin;
             batch.size = std::min(rays.size - begin, kSplitChunk);
-            plain = plain && key_window_.owner_keeps_open();
-            leaf(triangles, batch, scratch, plain);
+            leaf(triangles, batch, scratch, owner.plain());
         }
-        if (plain) key_window_.owner_closes();
     }
 
     /// `plain_keys`: whether no other task can write these rays' keys meanwhile.

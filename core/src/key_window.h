@@ -29,25 +29,33 @@ public:
     /// writing a key (before the fork that starts the owner and the others).
     void open() { state_.store(kReady, std::memory_order_relaxed); }
 
-    /// The owner, as it starts: whether it holds the window. It does not when another task
-    /// wrote a key first (and so closed the window unused).
-    bool owner_starts() {
-        int ready = kReady;
-        return state_.compare_exchange_strong(ready, kHeld, std::memory_order_acquire,
-                                              std::memory_order_relaxed);
-    }
+    /// The owner's hold on the window, from its start to its end (or an exception's), so
+    /// that no other task can wait on a window that nobody will close.
+    class Owner {
+    public:
+        /// Takes the window, unless another task wrote a key first (and so closed it).
+        explicit Owner(KeyWindow& window) : window_(window), held_(window.take()) {}
+        ~Owner() {
+            if (held_) window_.state_.store(kClosed, std::memory_order_release);
+        }
+        Owner(const Owner&) = delete;
+        Owner& operator=(const Owner&) = delete;
 
-    /// The owner, between batches of key writes: whether it may go on writing keys plainly.
-    /// When another task has asked, the window closes here and this returns false: the
-    /// owner's plain stores so far happen before the asking task's writes.
-    bool owner_keeps_open() {
-        if (state_.load(std::memory_order_relaxed) != kCloseAsked) return true;
-        state_.store(kClosed, std::memory_order_release);
-        return false;
-    }
+        /// Between batches of key writes: whether the owner may go on writing keys plainly.
+        /// When another task has asked, the window closes here and this returns false from
+        /// then on: the owner's plain stores so far happen before the asking task's writes.
+        bool plain() {
+            if (held_ && window_.state_.load(std::memory_order_relaxed) == kCloseAsked) {
+                window_.state_.store(kClosed, std::memory_order_release);
+                held_ = false;
+            }
+            return held_;
+        }
 
-    /// The owner, when done, if it still holds the window.
-    void owner_closes() { state_.store(kClosed, std::memory_order_release); }
+    private:
+        KeyWindow& window_;
+        bool held_;
+    };
 
     /// Any task but the owner, before it writes a key: returns when the window is closed. A
     /// window the owner has not taken yet closes at once; one it holds, when the owner next
@@ -74,6 +82,13 @@ public:
 private:
     static constexpr int kClosed = 0, kReady = 1, kHeld = 2, kCloseAsked = 3;
     static constexpr int kSpinsBeforeYield = 256;
+
+    bool take() {
+        int ready = kReady;
+        return state_.compare_exchange_strong(ready, kHeld, std::memory_order_acquire,
+                                              std::memory_order_relaxed);
+    }
+
     std::atomic<int> state_{kClosed};
 };
 
