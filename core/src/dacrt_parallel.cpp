@@ -253,9 +253,8 @@ public:
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
         if (rays.size == 0 || tri_count == 0) return;
-        if (rays.size <= options_.leaf_max_rays || tri_count <= options_.leaf_max_triangles ||
-            cheaper_as_leaf(rays.size, tri_count)) {
-            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch, false);
+        if (is_leaf(rays.size, tri_count)) {
+            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch, /*plain_keys=*/false);
             return;
         }
 
@@ -435,6 +434,13 @@ private:
         return total;
     }
 
+    /// Whether a node of this many rays and triangles is a leaf: the thesis's rule, or the
+    /// cost rule below.
+    bool is_leaf(std::size_t rays, std::size_t triangles) const {
+        return rays <= options_.leaf_max_rays || triangles <= options_.leaf_max_triangles ||
+               cheaper_as_leaf(rays, triangles);
+    }
+
     // The cost rule of DacrtOptions::leaf_cost_ratio, scaled to the leaf's width.
     bool cheaper_as_leaf(std::size_t rays, std::size_t triangles) const {
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
@@ -466,9 +472,7 @@ private:
     /// Whether a child of `rays` rays and `triangles` triangles is one leaf with rays enough
     /// for a key window (DacrtOptions::window_min_rays).
     bool window_leaf(std::size_t rays, std::size_t triangles) const {
-        return !one_thread_ && rays >= options_.window_min_rays &&
-               (rays <= options_.leaf_max_rays || triangles <= options_.leaf_max_triangles ||
-                cheaper_as_leaf(rays, triangles));
+        return !one_thread_ && rays >= options_.window_min_rays && is_leaf(rays, triangles);
     }
 
     /// The leaf that owns key_window_, at `depth`: its rays in batches of kSplitChunk, each
