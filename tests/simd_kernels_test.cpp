@@ -300,6 +300,21 @@ void expect_split_in_chunks_alike(const simd::Kernels& k, std::span<const Ray> r
             }
         }
     }
+    // A side given no output is not placed, and the other is placed as before.
+    simd::RayStreamStorage far_only_storage;
+    const simd::RayStream far_only = far_only_storage.view(n);
+    simd::place_chunks(found, simd::RayStream{}, far_only, places);
+    for (std::size_t c = 0; c < chunks; ++c) {
+        k.split_place(stream, c * kChunk, std::min(n, (c + 1) * kChunk), sides.data() + c * words,
+                      places[c]);
+    }
+    for (std::size_t j = 0; j < split.far.count; ++j) {
+        for (int f = 0; f < simd::kRayFields; ++f) {
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(far_only.fields[f][j]),
+                      std::bit_cast<std::uint32_t>(far.fields[f][j]))
+                << where << ", chunks, far placed alone, record " << j;
+        }
+    }
 }
 
 TEST(RayFilter, EveryIsaKeepsExactlyTheRaysOfTheSlabTest) {

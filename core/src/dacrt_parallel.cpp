@@ -29,8 +29,9 @@
 //    keys: one pass over the rays instead of two. What a task holds copied is bounded
 //    (DacrtOptions::serial_copy_factor); past that its splits partition in place.
 //  - Near the root, where the other threads would wait for it, a large parallel split runs
-//    in two passes over fixed chunks of rays, each pass in parallel (split_in_chunks), and
-//    gives the near child a copy too. Its streams are the one-pass kernel's, bit for bit.
+//    in two passes over fixed chunks of rays, each pass in parallel (find_sides_in_chunks
+//    and place_in_chunks), and gives the near child a copy too, unless it keeps every ray.
+//    Its streams are the one-pass kernel's, bit for bit.
 //  - Loading the rays into the stream and the keys, and turning the final keys into hits,
 //    are per-ray passes in SIMD too (simd/ray_io_kernel.h): on dense rays of a small scene
 //    they are a large part of the frame.
@@ -330,17 +331,34 @@ public:
         // keeps are dropped. A large split near the root, where the other threads would wait
         // for it, runs in parallel chunks instead and copies the near child's rays out too.
         TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
-        const simd::RayStream far_rays = far_scratch.rays.view(rays.size);
-        const bool chunked =
-            depth < chunked_split_depth_ && rays.size >= options_.parallel_split_min_rays;
-        TaskScratch* const near_scratch = chunked ? &pool_.acquire(rays.size, depth) : nullptr;
-        const simd::RayStream near_rays = chunked ? near_scratch->rays.view(rays.size) : rays;
-        stats.chunked_splits += chunked ? 1 : 0;
-        const simd::SplitResult filtered =
-            chunked ? split_in_chunks(rays, near_box, far_box, near_rays, far_rays,
-                                      near_scratch->sides)
-                    : kernels_.split(rays, starts_.floor, near_box, box_margin(near_box),
-                                     far_box, box_margin(far_box), far_rays);
+        TaskScratch* near_scratch = nullptr;
+        simd::RayStream near_rays = rays, far_rays;
+        simd::SplitResult filtered;
+        if (depth < chunked_split_depth_ && rays.size >= options_.parallel_split_min_rays) {
+            ++stats.chunked_splits;
+            const ChunkSides sides = find_sides_in_chunks(rays, near_box, far_box,
+                                                          far_scratch.sides);
+            filtered = sides.total;
+            // A child that keeps every ray keeps them in the stream's order, so it traces
+            // the stream itself instead of a copy: at the root of a room, the near child
+            // of its large triangles, which every ray passes (a 2-thread frame of the full
+            // dragon's primary rays then writes 29 MB less). If both keep every ray, the
+            // far child gets the copy.
+            const bool near_in_place = filtered.near.count == rays.size;
+            const bool far_in_place = !near_in_place && filtered.far.count == rays.size;
+            if (!near_in_place) {
+                near_scratch = &pool_.acquire(rays.size, depth);
+                near_rays = near_scratch->rays.view(rays.size);
+            }
+            far_rays = far_in_place ? rays : far_scratch.rays.view(rays.size);
+            place_in_chunks(rays, sides, far_scratch.sides,
+                            near_in_place ? simd::RayStream{} : near_rays,
+                            far_in_place ? simd::RayStream{} : far_rays);
+        } else {
+            far_rays = far_scratch.rays.view(rays.size);
+            filtered = kernels_.split(rays, starts_.floor, near_box, box_margin(near_box),
+                                      far_box, box_margin(far_box), far_rays);
+        }
         // Each child starts a task (TaskScratch::task_rays). No split above this one copied
         // serially (a node that does not spawn has no descendant that does), so neither
         // task holds copies yet.
@@ -398,40 +416,68 @@ private:
             std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)));
     }
 
-    /// The split kernel's result, with the near rays copied to `near_out`, in two passes
-    /// over chunks of kSplitChunk rays, each in parallel (kernels.h): the first finds each
-    /// chunk's sides and counts, from which the second places each chunk's rays where the
-    /// one-pass kernel puts them. `sides` holds what the first pass found.
-    simd::SplitResult split_in_chunks(simd::RayStream rays, const Aabb& near_box,
-                                      const Aabb& far_box, simd::RayStream near_out,
-                                      simd::RayStream far_out,
-                                      std::vector<std::uint32_t>& sides) const {
+    // A split in chunks: a split of many rays in two passes over fixed chunks of kSplitChunk
+    // rays, each pass in parallel (kernels.h), whose streams are the split kernel's, bit for
+    // bit. The first finds each chunk's sides and counts, from which the second places each
+    // chunk's rays where the one-pass kernel puts them, into a copy for each child.
+
+    /// What the first pass found: the split's counts and each chunk's.
+    struct ChunkSides {
+        simd::SplitResult total;
+        std::vector<simd::SplitResult> found;  // by chunk
+    };
+
+    /// The first pass: each chunk's sides into `sides`, and the counts.
+    ChunkSides find_sides_in_chunks(simd::RayStream rays, const Aabb& near_box,
+                                    const Aabb& far_box,
+                                    std::vector<std::uint32_t>& sides) const {
         static_assert(kSplitChunk % simd::kMaxLanes == 0, "a chunk starts a block");
-        const std::size_t chunks = (rays.size + kSplitChunk - 1) / kSplitChunk;
+        const std::size_t chunks = chunk_count(rays.size);
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         if (sides.size() < chunks * words_per_chunk) sides.resize(chunks * words_per_chunk);
-        const auto begin = [](std::size_t c) { return c * kSplitChunk; };
-        const auto end = [&](std::size_t c) { return std::min(rays.size, begin(c + 1)); };
-        std::vector<simd::SplitResult> found(chunks);
+        ChunkSides result{{}, std::vector<simd::SplitResult>(chunks)};
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
-                found[c] = kernels_.split_sides(rays, begin(c), end(c), starts_.floor, near_box,
-                                                box_margin(near_box), far_box,
-                                                box_margin(far_box),
-                                                sides.data() + c * words_per_chunk);
+                const auto [begin, end] = chunk_range(c, rays.size);
+                result.found[c] = kernels_.split_sides(
+                    rays, begin, end, starts_.floor, near_box, box_margin(near_box), far_box,
+                    box_margin(far_box), sides.data() + c * words_per_chunk);
             },
             1);
+        for (const simd::SplitResult& chunk : result.found) {
+            result.total.near += chunk.near;
+            result.total.far += chunk.far;
+        }
+        return result;
+    }
+
+    /// The second pass: copies the near rays to `near_out` and the far ones to `far_out`,
+    /// by the `sides` that the first pass found; a side given no stream is not copied.
+    void place_in_chunks(simd::RayStream rays, const ChunkSides& found,
+                         const std::vector<std::uint32_t>& sides, simd::RayStream near_out,
+                         simd::RayStream far_out) const {
+        if (near_out.fields[0] == nullptr && far_out.fields[0] == nullptr) return;
+        const std::size_t chunks = found.found.size();
+        const std::size_t words_per_chunk = kSplitChunk / lanes_;
         std::vector<simd::SplitPlace> places(chunks);
-        const simd::SplitResult total = simd::place_chunks(found, near_out, far_out, places);
+        simd::place_chunks(found.found, near_out, far_out, places);
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
-                kernels_.split_place(rays, begin(c), end(c), sides.data() + c * words_per_chunk,
+                const auto [begin, end] = chunk_range(c, rays.size);
+                kernels_.split_place(rays, begin, end, sides.data() + c * words_per_chunk,
                                      places[c]);
             },
             1);
-        return total;
+    }
+
+    static std::size_t chunk_count(std::size_t rays) {
+        return (rays + kSplitChunk - 1) / kSplitChunk;
+    }
+    /// The rays [begin, end) of chunk c of a split of `rays` rays.
+    static std::pair<std::size_t, std::size_t> chunk_range(std::size_t c, std::size_t rays) {
+        return {c * kSplitChunk, std::min(rays, (c + 1) * kSplitChunk)};
     }
 
     /// Whether a node of this many rays and triangles is a leaf: the thesis's rule, or the

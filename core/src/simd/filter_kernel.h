@@ -228,14 +228,16 @@ SplitResult split_sides_with(RayStream rays, std::size_t begin, std::size_t end,
 template <typename V>
 void split_place_with(RayStream rays, std::size_t begin, std::size_t end,
                       const std::uint32_t* sides, const SplitPlace& place) {
+    const bool place_near = place.near_out.fields[0] != nullptr;
+    const bool place_far = place.far_out.fields[0] != nullptr;
     std::size_t near_at = place.near_at, far_at = place.far_at;
     for (std::size_t at = begin; at < end; at += V::kWidth) {
         RayBlock<V> block;
         block.load(rays, at);
         const std::uint32_t side = *sides++;
         const unsigned near = side & 0xFFFFu, far = side >> 16;
-        block.store_packed_until(near, place.near_out, near_at, place.near_end);
-        block.store_packed_until(far, place.far_out, far_at, place.far_end);
+        if (place_near) block.store_packed_until(near, place.near_out, near_at, place.near_end);
+        if (place_far) block.store_packed_until(far, place.far_out, far_at, place.far_end);
         near_at += static_cast<std::size_t>(std::popcount(near));
         far_at += static_cast<std::size_t>(std::popcount(far));
     }

@@ -75,7 +75,8 @@ using SplitSidesKernel = SplitResult (*)(RayStream rays, std::size_t begin, std:
 /// The second pass copies the near rays of rays[begin, end), in order, to `near_out` from
 /// record near_at, and the far ones to `far_out` from far_at, by the sides the first pass
 /// found (from sides[0]); it writes no record at or past near_end or far_end, so that
-/// chunks placed in parallel write disjoint records.
+/// chunks placed in parallel write disjoint records. A side whose output has no fields (a
+/// default RayStream) is not copied: a child that keeps every ray traces the stream itself.
 struct SplitPlace {
     RayStream near_out;
     std::size_t near_at, near_end;
