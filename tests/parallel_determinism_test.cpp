@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <bit>
+#include <random>
 
 #include "glint/builtin_scenes.h"
 #include "glint/camera_rays.h"
@@ -175,6 +176,52 @@ TEST(ParallelDacrt, KeyWindowsChangeNothing) {
                 EXPECT_EQ(stats.window_leaves > 0, usable > 1 && window_size)
                     << threads << " threads, " << rays->size() << " rays";
             }
+        }
+    }
+}
+
+// A split in chunks gives a child that keeps every ray its parent's stream instead of a
+// copy. Two slabs of small triangles across x, one 16 wide in y and z and one 2 wide: rays
+// along x through both, started on either side, from a patch 10 wide or 1 wide, make the
+// root's near child keep every ray (started beside the wide slab, or through the narrow
+// patch) or the far child alone (started beside the narrow slab). The answers stay the
+// oracle's at every thread count.
+TEST(ParallelDacrt, ChildrenThatKeepEveryRayChangeNothing) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::array<Vec3, 3>> tris;
+    for (const auto& [x, half_width] : {std::pair{-10.0f, 8.0f}, std::pair{9.0f, 1.0f}}) {
+        for (int i = 0; i < 400; ++i) {
+            const Vec3 a{x + unit(rng), half_width * (2 * unit(rng) - 1),
+                         half_width * (2 * unit(rng) - 1)};
+            tris.push_back({a, a + Vec3{0.1f, 0.3f, 0}, a + Vec3{0, 0.1f, 0.3f}});
+        }
+    }
+    const FlatScene flat = testing::make_flat(tris);
+    for (const auto& [start_x, patch] : {std::pair{20.0f, 5.0f}, std::pair{-20.0f, 5.0f},
+                                          std::pair{20.0f, 0.5f}}) {
+        std::vector<Ray> rays(6000);
+        for (Ray& ray : rays) {
+            ray.origin = {start_x, patch * (2 * unit(rng) - 1), patch * (2 * unit(rng) - 1)};
+            ray.direction = {start_x > 0 ? -1.0f : 1.0f, 0.02f * (unit(rng) - 0.5f),
+                             0.02f * (unit(rng) - 0.5f)};
+        }
+        std::vector<Hit> expected(rays.size());
+        trace_oracle(flat, rays, expected);
+        for (int threads : {1, 2, 3, 8}) {
+            std::vector<Hit> hits(rays.size());
+            DacrtStats stats;
+            int usable = 0;
+            tbb::task_arena arena(threads);
+            arena.execute([&] {
+                stats = trace_dacrt(flat, rays, hits, eager_spawning());
+                usable = task_threads();
+            });
+            const std::string where = "rays from x = " + std::to_string(start_x) + ", patch " +
+                                      std::to_string(patch) + ", " + std::to_string(threads) +
+                                      " threads";
+            EXPECT_TRUE(testing::hits_identical(expected, hits)) << where;
+            EXPECT_EQ(stats.chunked_in_place > 0, usable > 1) << where;
         }
     }
 }

@@ -187,6 +187,7 @@ public:
             total.copied_splits += s->stats.copied_splits;
             total.most_copied = std::max(total.most_copied, s->stats.most_copied);
             total.window_leaves += s->stats.window_leaves;
+            total.chunked_in_place += s->stats.chunked_in_place;
         }
         return total;
     }
@@ -346,6 +347,7 @@ public:
             // far child gets the copy.
             const bool near_in_place = filtered.near.count == rays.size;
             const bool far_in_place = !near_in_place && filtered.far.count == rays.size;
+            stats.chunked_in_place += near_in_place || far_in_place ? 1 : 0;
             if (!near_in_place) {
                 near_scratch = &pool_.acquire(rays.size, depth);
                 near_rays = near_scratch->rays.view(rays.size);

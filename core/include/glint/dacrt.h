@@ -131,6 +131,8 @@ struct DacrtStats {
     std::size_t copied_splits = 0;   // splits that copied without spawning (serial_copy_factor)
     std::size_t most_copied = 0;     // the most rays a task held copied by such splits at once
     std::size_t window_leaves = 0;   // leaves traced in a key window (plain key stores)
+    std::size_t chunked_in_place = 0;  // children of chunked splits that kept every ray,
+                                       // which traced their parent's stream, not a copy
 };
 
 /// The thesis's serial tracer, as written: traces every ray; hits.size() must equal
