@@ -56,6 +56,7 @@
 #include "dacrt_split.h"
 #include "dacrt_with_kernels.h"
 #include "hit_key.h"
+#include "key_stripes.h"
 #include "key_window.h"
 #include "simd/kernels.h"
 #include "task_sync.h"
@@ -209,6 +210,7 @@ struct DacrtWorkspace::Buffers {
     std::vector<Triangle> triangles[2];  // the splitter's two arrays (dacrt_split.h)
     std::vector<std::uint32_t> redo;     // finish_hits' rays to trace again, by chunk
     TaskScratchPool scratch;
+    KeyStripes stripes;
 
     std::span<std::atomic<std::uint64_t>> keys_for(std::size_t n) {
         if (n > key_capacity) {
@@ -238,6 +240,7 @@ public:
           splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles,
                     chunked_split_depth()),
           pool_(buffers.scratch),
+          stripes_(buffers.stripes),
           one_thread_(task_threads() == 1),
           chunked_split_depth_(chunked_split_depth()) {}
 
@@ -555,23 +558,19 @@ private:
         kernel(rays, starts_, triangles, scene_.intersect.data(), best);
         const bool plain = one_thread_ || plain_keys;
         if (!plain) key_window_.wait_until_closed();
+        // Min: keep the smaller (t, prim). Where another task may write the key meanwhile,
+        // it is lowered under its stripe's lock (key_stripes.h); where none can (one thread,
+        // or a key window), without.
+        KeyStripes::Holder stripe(stripes_);
         for (std::size_t i = 0; i < rays.size; ++i) {
             const auto prim = std::bit_cast<std::uint32_t>(best.prim[i]);
             if (prim == kMissPrim) continue;
-            std::atomic<std::uint64_t>& key = keys_[rays.ray_id(i)];
+            const std::uint32_t id = rays.ray_id(i);
+            if (!plain) stripe.hold_stripe_of(id);
+            std::atomic<std::uint64_t>& key = keys_[id];
             const std::uint64_t mine = hit_key(best.t[i], prim);
-            // Atomic min: keep the smaller (t, prim) whatever another task wrote meanwhile.
-            // Where nothing writes meanwhile (one thread, or a key window), a plain store
-            // gives the same key without the locked instruction (7-13% of dragon-room:4's
-            // primary frame at one thread).
-            std::uint64_t current = key.load(std::memory_order_relaxed);
-            if (plain) {
-                if (mine < current) key.store(mine, std::memory_order_relaxed);
-            } else {
-                while (mine < current &&
-                       !key.compare_exchange_weak(current, mine, std::memory_order_relaxed)) {
-                }
-            }
+            const std::uint64_t current = key.load(std::memory_order_relaxed);
+            if (mine < current) key.store(mine, std::memory_order_relaxed);
             tfar[i] = from_ordered_bits(std::uint32_t(std::min(current, mine) >> 32));
         }
     }
@@ -584,6 +583,7 @@ private:
     std::span<std::atomic<std::uint64_t>> keys_;
     TriangleSplitter splitter_;
     TaskScratchPool& pool_;
+    KeyStripes& stripes_;
     const bool one_thread_;  // no other task can run while one does
     KeyWindow key_window_;
     const std::size_t chunked_split_depth_;  // splits above this depth may run in chunks
@@ -654,6 +654,7 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
         loaded.least_tnear = std::min(loaded.least_tnear, chunk.least_tnear);
         loaded.greatest_tnear = std::max(loaded.greatest_tnear, chunk.greatest_tnear);
     }
+    buffers.stripes.reset(rays.size());
     ParallelDacrt tracer(
         scene, options, kernels,
         simd::RayStarts::of(rays, loaded.least_tnear, loaded.greatest_tnear), keys, buffers);
