@@ -16,6 +16,7 @@ add_executable(glint_tests
     flat_scene_test.cpp
     frame_cpu_test.cpp
     intersect_test.cpp
+    key_stripes_test.cpp
     key_window_test.cpp
     simd_kernels_test.cpp
     model_loader_test.cpp

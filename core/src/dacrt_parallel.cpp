@@ -8,15 +8,18 @@
 //    tnear: the filters cull from the least tnear of the trace, and the leaves test each
 //    ray's own (simd::RayStarts).
 //  - The two children of a split share rays, and a ray's closest hit must be shared by
-//    both. Each ray therefore owns one 64-bit atomic key, (t as ordered bits) << 32 | prim,
-//    which any task lowers with an atomic min. The lexicographic order of that key is the
-//    tie rule (smaller t, then smaller id), so the final key is the minimum over all tested
-//    pairs whatever the schedule: no merge step, no locks.
+//    both. Each ray therefore owns one 64-bit key, (t as ordered bits) << 32 | prim, which
+//    any task lowers to the min of it and its own. The lexicographic order of that key is
+//    the tie rule (smaller t, then smaller id), so the final key is the minimum over all
+//    tested pairs whatever the schedule: no merge step. A leaf lowers its keys with plain
+//    loads and stores while it holds the lock of their stripe of ray ids (key_stripes.h):
+//    a leaf's rays are in id order, so that is a few locked instructions a leaf, not one a
+//    ray as a compare-and-swap was.
 //  - Where no other task can run (below the root, until a split forks), a child that is one
 //    leaf of many rays (a room's large triangles, which the root splits off and every ray
-//    tests) lowers its keys with plain stores in a key window (key_window.h), while the
+//    tests) lowers its keys with no lock at all in a key window (key_window.h), while the
 //    other child's tasks split their triangles and rays, which writes no key; the first of
-//    them to reach a leaf has the window closed first, and the leaf goes on with atomics.
+//    them to reach a leaf has the window closed first, and the leaf goes on with stripes.
 //  - A split that runs its children in parallel filters for both in one pass and gives the
 //    far child its own copy of its rays (the near child permutes the parent's stream
 //    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to
@@ -527,7 +530,7 @@ private:
     }
 
     /// The leaf that owns key_window_, at `depth`: its rays in batches of kSplitChunk, each
-    /// lowering its keys plainly while the window stays open, with compare-and-swaps after.
+    /// lowering its keys with no lock while the window stays open, under stripes after.
     void leaf_in_window(std::span<const Triangle> triangles, simd::RayStream rays,
                         TaskScratch& scratch, std::size_t depth) {
         scratch.stats.max_depth = std::max(scratch.stats.max_depth, depth);
@@ -546,7 +549,7 @@ private:
         ++scratch.stats.leaves;
         scratch.stats.pair_tests += rays.size * triangles.size();
         // The kernel starts from the record's bound, not the shared key: a candidate it keeps
-        // at t == tfar with a larger id than the key's is then rejected by the atomic min, so
+        // at t == tfar with a larger id than the key's is then rejected by the min, so
         // only rays that found a candidate touch their key.
         const simd::LeafBest best = scratch.leaf.best_for(rays.size);
         float* const tfar = rays.fields[simd::tfar];

@@ -1,6 +1,6 @@
 #pragma once
 // A ray's closest hit so far as one 64-bit key, (t as ordered bits) << 32 | prim, which the
-// parallel tracer's tasks lower with an atomic min (dacrt_parallel.cpp). The keys' integer
+// parallel tracer's tasks lower to a min (dacrt_parallel.cpp). The keys' integer
 // order is the tie rule of ray.h: smaller t, then smaller id.
 
 #include <bit>

@@ -1,20 +1,19 @@
 #pragma once
-// A window in which one task lowers the rays' hit keys with plain stores instead of
-// compare-and-swaps (dacrt_parallel.cpp). Every other task asks the window to close before
-// it writes a key, and waits until it has.
+// A window in which one task lowers the rays' hit keys with no lock, instead of under
+// their stripes' locks (key_stripes.h, dacrt_parallel.cpp). Every other task asks the
+// window to close before it writes a key, and waits until it has.
 //
-// Why: a compare-and-swap is a locked instruction, which the core waits for, where it
-// overlaps plain loads and stores with the work around them. The parallel tracer's root
-// often splits off a leaf that nearly every ray tests (a room's large triangles, which the
-// midpoint split isolates), and that leaf lowers a key for nearly every ray: on the full
-// dragon's 921,600 primary rays, perf put most of a 2-thread frame's extra time in
-// compare-and-swaps, nearly all of them that leaf's, while the other thread split the rest
-// of the scene, which writes no key. In a window the leaf runs as at one thread until the
-// other thread reaches its first leaf (docs/tracer.md, "Key windows").
+// Why: the parallel tracer's root often splits off a leaf that nearly every ray tests (a
+// room's large triangles, which the midpoint split isolates), and that leaf lowers a key
+// for nearly every ray, while the other thread splits the rest of the scene, which writes
+// no key. With a compare-and-swap a key (before key stripes), perf put most of the full
+// dragon's 2-thread primary frame's extra time in that leaf's; with stripes, the window
+// and its leaf's batches still pay (docs/tracer.md, "Key windows" and "Key stripes"). In a
+// window the leaf runs as at one thread until the other thread reaches its first leaf.
 //
 // A window opens only while no other task can be writing keys (just before the fork that
-// starts its owner and the other child's tasks): a task in the middle of its
-// compare-and-swaps would not see it open.
+// starts its owner and the other child's tasks): a task in the middle of lowering its keys
+// would not see it open.
 
 #include <immintrin.h>
 

@@ -114,7 +114,7 @@ struct DacrtOptions {
 
     /// trace_dacrt only, at more than one thread: a child of a spawning split with no fork
     /// above it (the root's) that is one leaf of at least this many rays lowers their keys
-    /// with plain stores instead of compare-and-swaps until the other child's tasks write
+    /// with no lock (not under their stripes' locks) until the other child's tasks write
     /// keys (a key window, docs/tracer.md, "Key windows"). It changes no answer. (Last in
     /// the struct, so that scripts/ab-builds can still pass these options to older builds.)
     std::size_t window_min_rays = std::size_t{1} << 15;
