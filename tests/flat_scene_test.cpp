@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -140,6 +141,28 @@ TEST(FlatScene, FollowsMovedInstancesFrameAfterFrame) {
         expect_flattened(scene, flat);
     }
     EXPECT_FALSE(same_bits(flat.full(80).v0, before));
+}
+
+// Each frame's records go where the frame before last put them (not over the last frame's,
+// which the tracer's threads read last), and a frame with fewer or more triangles than
+// that one still holds exactly its own.
+TEST(FlatScene, FramesTakeTurnsWithTwoStorages) {
+    Scene scene = instanced_scene();
+    const std::vector<Instance> all = scene.instances;
+    FlatScene flat;
+    std::vector<const IntersectTriangle*> storage;
+    for (int frame = 0; frame < 7; ++frame) {
+        scene.instances = all;
+        if (frame == 2 || frame == 5) scene.instances.pop_back();  // fewer triangles
+        scene.instances[1].transform(0, 3) += 0.25f;
+        flatten(scene, flat);
+        expect_flattened(scene, flat);
+        storage.push_back(flat.intersect.data());
+    }
+    EXPECT_NE(storage[0], storage[1]);
+    for (std::size_t frame = 2; frame < storage.size(); ++frame) {
+        EXPECT_EQ(storage[frame], storage[frame - 2]) << "frame " << frame;
+    }
 }
 
 TEST(FlatScene, IdsNoInstanceHoldsAreErrors) {

@@ -30,7 +30,7 @@ TEST(KeyStripes, HoldingAStripeExcludesEveryOtherHolder) {
         KeyStripes::Holder holder(stripes);
         for (std::uint32_t step = 0; !stop.load(std::memory_order_relaxed); ++step) {
             const std::uint32_t stripe = step % 2;
-            holder.hold_stripe_of(stripe * KeyStripes::kStripeRays + step % 7);
+            holder.hold_stripe_of(stripe * std::uint32_t{KeyStripes::kStripeRays} + step % 7);
             counts[stripe].store(counts[stripe].load(std::memory_order_relaxed) + 1,
                                  std::memory_order_relaxed);
             ++added[thread][stripe];

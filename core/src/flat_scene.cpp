@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -143,6 +144,15 @@ std::uint32_t FlatScene::material(std::uint32_t id) const {
 }
 
 void flatten(const Scene& scene, FlatScene& out) {
+    // The records go into the storage of the frame before last, not over the last frame's,
+    // which the tracer's threads have just read: where they ran on CPUs that share no cache
+    // (this project's 2-CPU machines in their slow spells), each line written over had to
+    // be taken from the other CPU first, and a flatten right after a 2-thread trace of the
+    // full dragon took half as long again as one right after another flatten. With two
+    // storages its 2-thread frames ran a few percent faster, and 1-thread frames did not
+    // change (docs/performance.md, "Two threads against one").
+    std::swap(out.triangles, out.spare_triangles_);
+    std::swap(out.intersect, out.spare_intersect_);
     const std::size_t count = scene.triangle_count();
     out.triangles.resize(count);
     out.intersect.resize(count);

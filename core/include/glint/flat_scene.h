@@ -53,14 +53,20 @@ struct FlatScene {
     const Vec3* world_normals(std::size_t k) const;
 
 private:
+    friend void flatten(const Scene& scene, FlatScene& out);
+    // The records' other storage, which the frame before last wrote (flatten says why).
+    std::vector<Triangle> spare_triangles_;
+    std::vector<IntersectTriangle> spare_intersect_;
+
     struct Corners;
     std::size_t instance_of(std::uint32_t id) const;
     Corners corners(std::uint32_t id) const;
 };
 
-/// Flattens `scene` into `out`, reusing its storage. Triangle ids follow instance order, then
-/// face order within each instance's mesh. `out` refers to `scene` (FlatScene::full), so a
-/// temporary scene is refused.
+/// Flattens `scene` into `out`, reusing its storage: the records go where the call before
+/// last put them, so that a FlatScene flattened every frame holds two frames' storage.
+/// Triangle ids follow instance order, then face order within each instance's mesh. `out`
+/// refers to `scene` (FlatScene::full), so a temporary scene is refused.
 void flatten(const Scene& scene, FlatScene& out);
 void flatten(const Scene&& scene, FlatScene& out) = delete;
 
