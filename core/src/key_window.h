@@ -8,8 +8,8 @@
 // for nearly every ray, while the other thread splits the rest of the scene, which writes
 // no key. With a compare-and-swap a key (before key stripes), perf put most of the full
 // dragon's 2-thread primary frame's extra time in that leaf's; with stripes, the window
-// and its leaf's batches still pay (docs/tracer.md, "Key windows" and "Key stripes"). In a
-// window the leaf runs as at one thread until the other thread reaches its first leaf.
+// still pays (docs/tracer.md, "Key windows" and "Key stripes"). In a window the leaf runs
+// as at one thread until the other thread reaches its first leaf.
 //
 // A window opens only while no other task can be writing keys (just before the fork that
 // starts its owner and the other child's tasks): a task in the middle of lowering its keys
