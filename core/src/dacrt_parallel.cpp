@@ -336,16 +336,17 @@ public:
         // while the near child permutes `rays`. Nothing reads this stream afterwards (every
         // node above that shares it split it in one pass too), so the rays neither child
         // keeps are dropped. A large split near the root, where the other threads would wait
-        // for it, runs in parallel chunks instead and copies the near child's rays out too.
+        // for it, runs in parallel chunks instead and copies the near child's rays out too,
+        // unless that child keeps every ray.
         TaskScratch& far_scratch = pool_.acquire(rays.size, depth);
         TaskScratch* near_scratch = nullptr;
         simd::RayStream near_rays = rays, far_rays;
         simd::SplitResult filtered;
         if (depth < chunked_split_depth_ && rays.size >= options_.parallel_split_min_rays) {
             ++stats.chunked_splits;
-            const ChunkSides sides = find_sides_in_chunks(rays, near_box, far_box,
-                                                          far_scratch.sides);
-            filtered = sides.total;
+            const ChunkCounts counts = find_sides_in_chunks(rays, near_box, far_box,
+                                                            far_scratch.sides);
+            filtered = counts.total;
             // A child that keeps every ray keeps them in the stream's order, so it traces
             // the stream itself instead of a copy: at the root of a room, the near child
             // of its large triangles, which every ray passes (a 2-thread frame of the full
@@ -359,7 +360,7 @@ public:
                 near_rays = near_scratch->rays.view(rays.size);
             }
             far_rays = far_in_place ? rays : far_scratch.rays.view(rays.size);
-            place_in_chunks(rays, sides, far_scratch.sides,
+            place_in_chunks(rays, counts, far_scratch.sides,
                             near_in_place ? simd::RayStream{} : near_rays,
                             far_in_place ? simd::RayStream{} : far_rays);
         } else {
@@ -427,23 +428,24 @@ private:
     // A split in chunks: a split of many rays in two passes over fixed chunks of kSplitChunk
     // rays, each pass in parallel (kernels.h), whose streams are the split kernel's, bit for
     // bit. The first finds each chunk's sides and counts, from which the second places each
-    // chunk's rays where the one-pass kernel puts them, into a copy for each child.
+    // chunk's rays where the one-pass kernel puts them, into a copy for each child that
+    // does not keep every ray.
 
     /// What the first pass found: the split's counts and each chunk's.
-    struct ChunkSides {
+    struct ChunkCounts {
         simd::SplitResult total;
         std::vector<simd::SplitResult> found;  // by chunk
     };
 
     /// The first pass: each chunk's sides into `sides`, and the counts.
-    ChunkSides find_sides_in_chunks(simd::RayStream rays, const Aabb& near_box,
+    ChunkCounts find_sides_in_chunks(simd::RayStream rays, const Aabb& near_box,
                                     const Aabb& far_box,
                                     std::vector<std::uint32_t>& sides) const {
         static_assert(kSplitChunk % simd::kMaxLanes == 0, "a chunk starts a block");
         const std::size_t chunks = chunk_count(rays.size);
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         if (sides.size() < chunks * words_per_chunk) sides.resize(chunks * words_per_chunk);
-        ChunkSides result{{}, std::vector<simd::SplitResult>(chunks)};
+        ChunkCounts result{{}, std::vector<simd::SplitResult>(chunks)};
         parallel_for_index(
             chunks,
             [&](std::size_t c) {
@@ -462,14 +464,14 @@ private:
 
     /// The second pass: copies the near rays to `near_out` and the far ones to `far_out`,
     /// by the `sides` that the first pass found; a side given no stream is not copied.
-    void place_in_chunks(simd::RayStream rays, const ChunkSides& found,
+    void place_in_chunks(simd::RayStream rays, const ChunkCounts& counts,
                          const std::vector<std::uint32_t>& sides, simd::RayStream near_out,
                          simd::RayStream far_out) const {
         if (near_out.fields[0] == nullptr && far_out.fields[0] == nullptr) return;
-        const std::size_t chunks = found.found.size();
+        const std::size_t chunks = counts.found.size();
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         std::vector<simd::SplitPlace> places(chunks);
-        simd::place_chunks(found.found, near_out, far_out, places);
+        simd::place_chunks(counts.found, near_out, far_out, places);
         parallel_for_index(
             chunks,
             [&](std::size_t c) {

@@ -150,7 +150,7 @@ void flatten(const Scene& scene, FlatScene& out) {
     // be taken from the other CPU first, and a flatten right after a 2-thread trace of the
     // full dragon took half as long again as one right after another flatten. With two
     // storages its 2-thread frames ran a few percent faster, and 1-thread frames did not
-    // change (docs/performance.md, "Two threads against one").
+    // change (docs/tracer.md, "Two storages for the flattened records").
     std::swap(out.triangles, out.spare_triangles_);
     std::swap(out.intersect, out.spare_intersect_);
     const std::size_t count = scene.triangle_count();
