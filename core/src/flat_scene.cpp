@@ -146,8 +146,8 @@ std::uint32_t FlatScene::material(std::uint32_t id) const {
 void flatten(const Scene& scene, FlatScene& out) {
     // The records go into the storage of the frame before last, not over the last frame's,
     // which the tracer's threads have just read: where they ran on CPUs that share no cache
-    // (this project's 2-CPU machines in their slow spells), each line written over had to
-    // be taken from the other CPU first, and a flatten right after a 2-thread trace of the
+    // (this project's 2-CPU machines in their slow spells, it seems), a line written over
+    // must first be taken from the other CPU, and a flatten right after a 2-thread trace of the
     // full dragon took half as long again as one right after another flatten. With two
     // storages its 2-thread frames ran a few percent faster, and 1-thread frames did not
     // change (docs/tracer.md, "Two storages for the flattened records").
