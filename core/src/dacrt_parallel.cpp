@@ -467,7 +467,6 @@ private:
     void place_in_chunks(simd::RayStream rays, const ChunkCounts& counts,
                          const std::vector<std::uint32_t>& sides, simd::RayStream near_out,
                          simd::RayStream far_out) const {
-        if (near_out.fields[0] == nullptr && far_out.fields[0] == nullptr) return;
         const std::size_t chunks = counts.found.size();
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         std::vector<simd::SplitPlace> places(chunks);
