@@ -46,7 +46,7 @@ void BM_TrianglePasses(benchmark::State& state, std::string scene_name, Pass tim
     for (auto _ : state) {
         const NodeBounds root = copy_with_bounds(flat.triangles, first, kernels.triangles);
         second.resize(first.size());
-        TriangleSplitter splitter(first, second, options, kernels.triangles, 0);
+        TriangleSplitter splitter(first, second, options, kernels.triangles);
         std::vector<Node> level{{0, first.size(), 0, root}}, next;
         double seconds = 0;
         for (std::size_t depth = 0; !level.empty(); ++depth) {
@@ -62,7 +62,7 @@ void BM_TrianglePasses(benchmark::State& state, std::string scene_name, Pass tim
             next.clear();
             for (const Node& n : level) {
                 const TriangleSplitter::Split split =
-                    splitter.choose(n.begin, n.end, n.array, n.bounds, depth);
+                    splitter.choose(n.begin, n.end, n.array, n.bounds, depth, false);
                 for (const Node& child : {Node{n.begin, split.mid, split.array, split.left},
                                          Node{split.mid, n.end, split.array, split.right}}) {
                     if (child.end - child.begin > options.leaf_max_triangles) next.push_back(child);

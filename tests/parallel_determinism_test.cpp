@@ -5,7 +5,7 @@
 
 #include <tbb/task_arena.h>
 
-#include <bit>
+#include <array>
 #include <random>
 
 #include "glint/builtin_scenes.h"
@@ -130,15 +130,60 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
             });
             EXPECT_TRUE(testing::hits_identical(expected, hits))
                 << threads << " threads, min rays " << options.parallel_split_min_rays;
-            // The root's at least, and no more than the levels above log2(usable) hold.
+            // The root's at least, and only splits whose share of the threads is more than
+            // one: the shares of a level's spawning splits add up to at most `usable`.
             if (usable == 1) {
                 EXPECT_EQ(stats.chunked_splits, 0u);
             } else {
                 EXPECT_GE(stats.chunked_splits, 1u) << threads << " threads";
-                EXPECT_LT(stats.chunked_splits,
-                          std::size_t{1} << std::bit_width(unsigned(usable - 1)))
+                EXPECT_LE(stats.chunked_splits,
+                          std::size_t(usable / 2) * options.parallel_max_depth)
                     << threads << " threads";
             }
+        }
+    }
+}
+
+// A child whose sibling is a leaf that ends soon keeps its parent's share of the threads, so
+// that it splits in chunks too: here the root splits off a floor's two large triangles, a
+// leaf of fewer pairs than the cluster of small triangles above it has triangles. The
+// answers stay the oracle's at every thread count, and where threads may help, the
+// cluster's split runs in chunks as well as the root's (by depth alone, at two threads,
+// the root's would be the only one).
+TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::array<Vec3, 3>> tris = {
+        {Vec3{-20, -1, -20}, Vec3{20, -1, -20}, Vec3{20, -1, 20}},
+        {Vec3{-20, -1, -20}, Vec3{20, -1, 20}, Vec3{-20, -1, 20}}};
+    for (int i = 0; i < 6000; ++i) {
+        const Vec3 a{2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1};
+        tris.push_back({a, a + Vec3{0.05f, 0.02f, 0}, a + Vec3{0, 0.03f, 0.05f}});
+    }
+    const FlatScene flat = testing::make_flat(tris);
+    std::vector<Ray> rays(2000);  // 4000 pairs with the floor, against 6000 small triangles
+    for (Ray& ray : rays) {
+        ray.origin = {2 * unit(rng) - 1, 5, 2 * unit(rng) - 1};
+        ray.direction = {0.1f * (unit(rng) - 0.5f), -1, 0.1f * (unit(rng) - 0.5f)};
+    }
+    std::vector<Hit> expected(rays.size());
+    trace_oracle(flat, rays, expected);
+    DacrtOptions options;
+    options.parallel_split_min_rays = 1;  // a split of so few rays in chunks too
+    for (int threads : {1, 2, 3, 8}) {
+        std::vector<Hit> hits(rays.size());
+        DacrtStats stats;
+        int usable = 0;
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            stats = trace_dacrt(flat, rays, hits, options);
+            usable = task_threads();
+        });
+        EXPECT_TRUE(testing::hits_identical(expected, hits)) << threads << " threads";
+        if (usable == 1) {
+            EXPECT_EQ(stats.chunked_splits, 0u);
+        } else {
+            EXPECT_GE(stats.chunked_splits, 2u) << threads << " threads";
         }
     }
 }

@@ -34,7 +34,9 @@
 //  - Near the root, where the other threads would wait for it, a large parallel split runs
 //    in two passes over fixed chunks of rays, each pass in parallel (find_sides_in_chunks
 //    and place_in_chunks), and gives the near child a copy too, unless it keeps every ray.
-//    Its streams are the one-pass kernel's, bit for bit.
+//    Its streams are the one-pass kernel's, bit for bit. Which splits do is set by each
+//    node's share of the threads: halved at each fork, but kept whole by a child beside a
+//    leaf that ends soon, whose thread is then free to help.
 //  - Loading the rays into the stream and the keys, and turning the final keys into hits,
 //    are per-ray passes in SIMD too (simd/ray_io_kernel.h): on dense rays of a small scene
 //    they are a large part of the frame.
@@ -240,12 +242,10 @@ public:
           starts_(starts),
           lanes_(kernels.lanes),
           keys_(keys),
-          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles,
-                    chunked_split_depth()),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
           pool_(buffers.scratch),
           stripes_(buffers.stripes),
-          one_thread_(task_threads() == 1),
-          chunked_split_depth_(chunked_split_depth()) {}
+          one_thread_(task_threads() == 1) {}
 
     /// The node's triangles are [tri_begin, tri_end) of the splitter's array `array`.
     /// `below_centre[axis]`: how many of the rays start below the centre of the node's box
@@ -253,10 +253,14 @@ public:
     /// task until it returns. `may_discard`: whether nothing reads the caller's stream after
     /// this node, so that the node may drop the rays neither child keeps; true only when
     /// every node above that shares the stream split it in one pass (see below). `alone`:
-    /// whether no other task can run meanwhile (no split above forked).
+    /// whether no other task can run meanwhile (no split above forked). `share`: how many
+    /// threads the node's subtree may have at once (all at the root; see the fork below). A
+    /// node whose share is more than one thread splits its triangles and rays in parallel
+    /// chunks, so that the others need not wait for it.
     void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  simd::RayStream rays, const simd::BelowCentre& below_centre,
-                 std::size_t depth, TaskScratch& scratch, bool may_discard, bool alone) {
+                 std::size_t depth, TaskScratch& scratch, bool may_discard, bool alone,
+                 std::size_t share) {
         DacrtStats& stats = scratch.stats;
         stats.max_depth = std::max(stats.max_depth, depth);
         const std::size_t tri_count = tri_end - tri_begin;
@@ -267,7 +271,7 @@ public:
         }
 
         const TriangleSplitter::Split split =
-            splitter_.choose(tri_begin, tri_end, array, bounds, depth);
+            splitter_.choose(tri_begin, tri_end, array, bounds, depth, share > 1);
         const int axis = split.axis;
         const std::size_t tri_mid = split.mid;
 
@@ -285,14 +289,16 @@ public:
         const std::size_t far_begin = left_first ? tri_mid : tri_begin;
         const std::size_t far_end = left_first ? tri_end : tri_mid;
         const auto near_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
-                                    TaskScratch& task, bool discard, bool child_alone) {
+                                    TaskScratch& task, bool discard, bool child_alone,
+                                    std::size_t child_share) {
             recurse(near_begin, near_end, split.array, near_bounds, stream.first(kept.count),
-                    kept.below_centre, depth + 1, task, discard, child_alone);
+                    kept.below_centre, depth + 1, task, discard, child_alone, child_share);
         };
         const auto far_child = [&](simd::RayStream stream, const simd::FilterResult& kept,
-                                   TaskScratch& task, bool discard, bool child_alone) {
+                                   TaskScratch& task, bool discard, bool child_alone,
+                                   std::size_t child_share) {
             recurse(far_begin, far_end, split.array, far_bounds, stream.first(kept.count),
-                    kept.below_centre, depth + 1, task, discard, child_alone);
+                    kept.below_centre, depth + 1, task, discard, child_alone, child_share);
         };
 
         const bool spawn = may_discard && depth < options_.parallel_max_depth &&
@@ -313,9 +319,9 @@ public:
             scratch.copies_held += rays.size;
             ++stats.copied_splits;
             stats.most_copied = std::max(stats.most_copied, scratch.copies_held);
-            near_child(rays, filtered.near, scratch, true, alone);
+            near_child(rays, filtered.near, scratch, true, alone, share);
             lower_tfar_to_keys(far_rays.first(filtered.far.count));
-            far_child(far_rays, filtered.far, scratch, true, alone);
+            far_child(far_rays, filtered.far, scratch, true, alone, share);
             scratch.copies_held -= rays.size;
             return;
         }
@@ -326,10 +332,10 @@ public:
             const simd::RayStream dropped = scratch.dropped.view(rays.size);
             const simd::FilterResult near =
                 kernels_.partition(rays, starts_.floor, near_box, box_margin(near_box), dropped);
-            near_child(rays, near, scratch, false, alone);
+            near_child(rays, near, scratch, false, alone, share);
             const simd::FilterResult far =
                 kernels_.partition(rays, starts_.floor, far_box, box_margin(far_box), dropped);
-            far_child(rays, far, scratch, false, alone);
+            far_child(rays, far, scratch, false, alone, share);
             return;
         }
         // Parallel: one pass filters for both children; the far child traces its own copy
@@ -342,7 +348,7 @@ public:
         TaskScratch* near_scratch = nullptr;
         simd::RayStream near_rays = rays, far_rays;
         simd::SplitResult filtered;
-        if (depth < chunked_split_depth_ && rays.size >= options_.parallel_split_min_rays) {
+        if (share > 1 && rays.size >= options_.parallel_split_min_rays) {
             ++stats.chunked_splits;
             const ChunkCounts counts = find_sides_in_chunks(rays, near_box, far_box,
                                                             far_scratch.sides);
@@ -385,6 +391,16 @@ public:
             ++stats.window_leaves;
             key_window_.open();
         }
+        // The children's shares of the threads: half each, but a child whose sibling is a
+        // leaf that ends soon keeps the whole share, since the thread that takes that leaf
+        // is then free to help it. At the root of a room that child is the scene without its
+        // large triangles, whose split would otherwise run on one thread while the other
+        // waits (docs/tracer.md, "A child beside a short leaf").
+        const std::size_t near_tris = near_end - near_begin, far_tris = far_end - far_begin;
+        const std::size_t near_share =
+            leaf_that_ends_soon(filtered.far.count, far_tris, near_tris) ? share : (share + 1) / 2;
+        const std::size_t far_share =
+            leaf_that_ends_soon(filtered.near.count, near_tris, far_tris) ? share : share / 2;
         // The far child's copy was filtered before the near child found any hit. If it starts
         // after the near child is done (on this thread, unless another took it at once), its
         // bounds are lowered to the keys first, so that the near child's hits cull it as in
@@ -398,7 +414,7 @@ public:
                     leaf_in_window(splitter_.range(split.array, near_begin, near_end),
                                    near_rays.first(filtered.near.count), scratch, depth + 1);
                 } else {
-                    near_child(near_rays, filtered.near, scratch, true, false);
+                    near_child(near_rays, filtered.near, scratch, true, false, near_share);
                 }
                 near_done.store(true, std::memory_order_relaxed);
             },
@@ -410,7 +426,7 @@ public:
                     leaf_in_window(splitter_.range(split.array, far_begin, far_end),
                                    far_rays.first(filtered.far.count), far_scratch, depth + 1);
                 } else {
-                    far_child(far_rays, filtered.far, far_scratch, true, false);
+                    far_child(far_rays, filtered.far, far_scratch, true, false, far_share);
                 }
             });
         pool_.release(far_scratch);
@@ -418,12 +434,6 @@ public:
     }
 
 private:
-    /// Splits above this depth may run in parallel chunks: 2^depth tasks then have fewer
-    /// subtrees than threads, and the others would wait for them.
-    static std::size_t chunked_split_depth() {
-        return static_cast<std::size_t>(
-            std::bit_width(static_cast<unsigned>(std::max(task_threads(), 1) - 1)));
-    }
 
     // A split in chunks: a split of many rays in two passes over fixed chunks of kSplitChunk
     // rays, each pass in parallel (kernels.h), whose streams are the split kernel's, bit for
@@ -524,6 +534,13 @@ private:
         }
     }
 
+    /// Whether a child of `rays` rays and `triangles` triangles is a leaf that ends before its
+    /// sibling of `sibling_triangles` triangles has split them: one that tests fewer pairs.
+    bool leaf_that_ends_soon(std::size_t rays, std::size_t triangles,
+                             std::size_t sibling_triangles) const {
+        return is_leaf(rays, triangles) && rays * triangles < sibling_triangles;
+    }
+
     /// Whether a child of `rays` rays and `triangles` triangles is one leaf with rays enough
     /// for a key window (DacrtOptions::window_min_rays).
     bool window_leaf(std::size_t rays, std::size_t triangles) const {
@@ -590,7 +607,6 @@ private:
     KeyStripes& stripes_;
     const bool one_thread_;  // no other task can run while one does
     KeyWindow key_window_;
-    const std::size_t chunked_split_depth_;  // splits above this depth may run in chunks
 
     static constexpr std::size_t kSplitChunk = 8192;  // rays: fixed, like every work split
 };
@@ -669,7 +685,7 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     root.task_rays = rays.size();
     root.copies_held = 0;
     tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.below_centre, 0, root,
-                   true, true);
+                   true, true, static_cast<std::size_t>(std::max(task_threads(), 1)));
 
     // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that
     // are no hits: the leaves test moller_trumbore_candidate, which keeps a t whose point

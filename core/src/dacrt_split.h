@@ -44,18 +44,14 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 /// [begin, end) of one of them (`array`, 0 or 1); a split that moves them writes its
 /// children's into the same range of the other array, which is free there, so that nothing
 /// is copied back; a split in place leaves them where they are. The recursion owns the
-/// arrays, and concurrent tasks split disjoint ranges. Midpoint splits above
-/// `chunked_depth` place large nodes in parallel chunks (split_in_chunks); below it every
-/// thread has a subtree of its own, and one pass places a node.
+/// arrays, and concurrent tasks split disjoint ranges. A midpoint split whose caller asks
+/// places a large node in parallel chunks (split_in_chunks); one that has no idle thread to
+/// share it with places it in one pass.
 class TriangleSplitter {
 public:
     TriangleSplitter(std::vector<Triangle>& first, std::vector<Triangle>& second,
-                     const DacrtOptions& options, const TriangleKernels& kernels,
-                     std::size_t chunked_depth)
-        : arrays_{&first, &second},
-          options_(options),
-          kernels_(kernels),
-          chunked_depth_(chunked_depth) {}
+                     const DacrtOptions& options, const TriangleKernels& kernels)
+        : arrays_{&first, &second}, options_(options), kernels_(kernels) {}
 
     struct Split {
         std::size_t mid;  // triangles [begin, mid) go left, [mid, end) right
@@ -69,9 +65,10 @@ public:
         return std::span(*arrays_[array]).subspan(begin, end - begin);
     }
 
-    // Partitions the node's triangles and says where the halves meet.
+    // Partitions the node's triangles and says where the halves meet. `in_chunks`: whether
+    // other threads may help with a midpoint split (split_in_chunks).
     Split choose(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
-                 std::size_t depth) {
+                 std::size_t depth, bool in_chunks) {
         const std::span<Triangle> tris = range(array, tri_begin, tri_end);
         const std::size_t count = tris.size();
         const int axis = bounds.centroids.longest_axis();
@@ -84,7 +81,7 @@ public:
         }
         if (options_.split == DacrtSplit::midpoint && extent > 0) {
             return split_midpoint(tri_begin, tri_end, array, bounds, isolate,
-                                  depth < chunked_depth_);
+                                  in_chunks);
         }
         if (options_.split == DacrtSplit::binned_sah && extent > 0) {
             return split_binned_sah(tri_begin, tri_end, array, bounds, isolate);
@@ -237,7 +234,6 @@ private:
     std::vector<Triangle>* arrays_[2];
     const DacrtOptions& options_;
     TriangleKernels kernels_;
-    std::size_t chunked_depth_;
 };
 
 }  // namespace glint
