@@ -41,6 +41,24 @@ std::vector<Hit> trace_in_arena(int threads, const FlatScene& flat, const std::v
     return hits;
 }
 
+// A trace in an arena of `threads`, with its counters and how many threads it could use
+// (the arena's, within the machine's: task_sync.h).
+struct CountedTrace {
+    std::vector<Hit> hits;
+    DacrtStats stats;
+    int usable = 0;
+};
+CountedTrace trace_counted(int threads, const FlatScene& flat, const std::vector<Ray>& rays,
+                           const DacrtOptions& options) {
+    CountedTrace trace{std::vector<Hit>(rays.size()), {}, 0};
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        trace.stats = trace_dacrt(flat, rays, trace.hits, options);
+        trace.usable = task_threads();
+    });
+    return trace;
+}
+
 // The thesis's splits: every split that does not spawn filters its stream in place.
 DacrtOptions in_place() {
     DacrtOptions o;
@@ -120,14 +138,7 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
     everywhere.parallel_split_min_rays = 1;
     for (int threads : {1, 2, 3, 8, 17}) {
         for (const DacrtOptions& options : {DacrtOptions{}, everywhere}) {
-            std::vector<Hit> hits(rays.size());
-            DacrtStats stats;
-            int usable = 0;  // the arena's threads, within the machine's (task_sync.h)
-            tbb::task_arena arena(threads);
-            arena.execute([&] {
-                stats = trace_dacrt(flat, rays, hits, options);
-                usable = task_threads();
-            });
+            const auto [hits, stats, usable] = trace_counted(threads, flat, rays, options);
             EXPECT_TRUE(testing::hits_identical(expected, hits))
                 << threads << " threads, min rays " << options.parallel_split_min_rays;
             // The root's at least, and only splits whose share of the threads is more than
@@ -171,14 +182,7 @@ TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
     DacrtOptions options;
     options.parallel_split_min_rays = 1;  // a split of so few rays in chunks too
     for (int threads : {1, 2, 3, 8}) {
-        std::vector<Hit> hits(rays.size());
-        DacrtStats stats;
-        int usable = 0;
-        tbb::task_arena arena(threads);
-        arena.execute([&] {
-            stats = trace_dacrt(flat, rays, hits, options);
-            usable = task_threads();
-        });
+        const auto [hits, stats, usable] = trace_counted(threads, flat, rays, options);
         EXPECT_TRUE(testing::hits_identical(expected, hits)) << threads << " threads";
         if (usable == 1) {
             EXPECT_EQ(stats.chunked_splits, 0u);
@@ -207,14 +211,7 @@ TEST(ParallelDacrt, KeyWindowsChangeNothing) {
         for (const DacrtOptions& options : {DacrtOptions{}, eager_spawning()}) {
             for (const auto& [rays, reference] : {std::pair{&primary, &primary_reference},
                                                   std::pair{&reflect, &reflect_reference}}) {
-                std::vector<Hit> hits(rays->size());
-                DacrtStats stats;
-                int usable = 0;
-                tbb::task_arena arena(threads);
-                arena.execute([&] {
-                    stats = trace_dacrt(flat, *rays, hits, options);
-                    usable = task_threads();
-                });
+                const auto [hits, stats, usable] = trace_counted(threads, flat, *rays, options);
                 const bool window_size = rays->size() >= options.window_min_rays;
                 EXPECT_TRUE(testing::hits_identical(*reference, hits))
                     << threads << " threads, " << rays->size() << " rays";
@@ -254,14 +251,8 @@ TEST(ParallelDacrt, ChildrenThatKeepEveryRayChangeNothing) {
         std::vector<Hit> expected(rays.size());
         trace_oracle(flat, rays, expected);
         for (int threads : {1, 2, 3, 8}) {
-            std::vector<Hit> hits(rays.size());
-            DacrtStats stats;
-            int usable = 0;
-            tbb::task_arena arena(threads);
-            arena.execute([&] {
-                stats = trace_dacrt(flat, rays, hits, eager_spawning());
-                usable = task_threads();
-            });
+            const auto [hits, stats, usable] =
+                trace_counted(threads, flat, rays, eager_spawning());
             const std::string where = "rays from x = " + std::to_string(start_x) + ", patch " +
                                       std::to_string(patch) + ", " + std::to_string(threads) +
                                       " threads";

@@ -434,7 +434,6 @@ public:
     }
 
 private:
-
     // A split in chunks: a split of many rays in two passes over fixed chunks of kSplitChunk
     // rays, each pass in parallel (kernels.h), whose streams are the split kernel's, bit for
     // bit. The first finds each chunk's sides and counts, from which the second places each
