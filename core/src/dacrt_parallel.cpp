@@ -256,7 +256,8 @@ public:
     /// whether no other task can run meanwhile (no split above forked). `share`: how many
     /// threads the node's subtree may have at once (all at the root; see the fork below). A
     /// node whose share is more than one thread splits its triangles and rays in parallel
-    /// chunks, so that the others need not wait for it.
+    /// chunks, so that the others need not wait for it. A split that does not fork gives
+    /// both children its whole share: they run one after the other.
     void recurse(std::size_t tri_begin, std::size_t tri_end, int array, const NodeBounds& bounds,
                  simd::RayStream rays, const simd::BelowCentre& below_centre,
                  std::size_t depth, TaskScratch& scratch, bool may_discard, bool alone,
@@ -383,10 +384,10 @@ public:
         // A child that is one leaf of many rays, where no other task runs (at the root: the
         // large triangles of a room, which every ray tests), lowers its keys plainly in a
         // key window (key_window.h) until the other child's tasks write keys too.
-        const bool near_in_window =
-            alone && window_leaf(filtered.near.count, near_end - near_begin);
+        const std::size_t near_tris = near_end - near_begin, far_tris = far_end - far_begin;
+        const bool near_in_window = alone && window_leaf(filtered.near.count, near_tris);
         const bool far_in_window =
-            alone && !near_in_window && window_leaf(filtered.far.count, far_end - far_begin);
+            alone && !near_in_window && window_leaf(filtered.far.count, far_tris);
         if (near_in_window || far_in_window) {
             ++stats.window_leaves;
             key_window_.open();
@@ -396,7 +397,6 @@ public:
         // is then free to help it. At the root of a room that child is the scene without its
         // large triangles, whose split would otherwise run on one thread while the other
         // waits (docs/tracer.md, "A child beside a short leaf").
-        const std::size_t near_tris = near_end - near_begin, far_tris = far_end - far_begin;
         const std::size_t near_share =
             leaf_that_ends_soon(filtered.far.count, far_tris, near_tris) ? share : (share + 1) / 2;
         const std::size_t far_share =
