@@ -310,6 +310,36 @@ TEST(ParallelDacrt, CostRuleMakesEarlierLeavesWithTheSameAnswers) {
     }
 }
 
+// leaf_cost_max_work caps the leaves by cost: a cap of one pair leaves the thesis's rule
+// alone, and a larger cap only turns more subtrees into single leaves, each of which tests
+// at least the pairs its subtree did. On one thread the culling order is fixed, so the
+// counts move one way only; the answers are the oracle's at every cap.
+TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
+    const FlatScene flat = testing::make_soup(SoupKind::clustered, 6000, 59);
+    const auto rays = testing::mixed_rays(flat, 1500, 61);
+    std::vector<Hit> expected(rays.size());
+    trace_oracle(flat, rays, expected);
+    DacrtOptions thesis_rule;
+    thesis_rule.leaf_cost_ratio = 0;
+    const CountedTrace thesis = trace_counted(1, flat, rays, thesis_rule);
+    DacrtStats previous = thesis.stats;
+    for (std::size_t cap : {std::size_t{1}, std::size_t{1} << 10, std::size_t{1} << 13,
+                            std::size_t{1} << 16}) {
+        DacrtOptions options;
+        options.leaf_cost_max_work = cap;
+        const CountedTrace capped = trace_counted(1, flat, rays, options);
+        EXPECT_TRUE(testing::hits_identical(expected, capped.hits)) << "cap " << cap;
+        EXPECT_LE(capped.stats.leaves, previous.leaves) << "cap " << cap;
+        EXPECT_GE(capped.stats.pair_tests, previous.pair_tests) << "cap " << cap;
+        if (cap == 1) {
+            EXPECT_EQ(capped.stats.leaves, thesis.stats.leaves);
+            EXPECT_EQ(capped.stats.pair_tests, thesis.stats.pair_tests);
+        }
+        previous = capped.stats;
+    }
+    EXPECT_LT(previous.leaves, thesis.stats.leaves);  // the rule acts at the largest cap
+}
+
 // triangles_split counts every triangle of every node that splits: the root's all, and
 // never more than all of them per level. Fewer leaves (the cost rule) split fewer.
 TEST(ParallelDacrt, CountsTheTrianglesOfEverySplit) {

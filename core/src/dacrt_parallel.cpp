@@ -508,7 +508,8 @@ private:
     // The cost rule of DacrtOptions::leaf_cost_ratio, scaled to the leaf's width.
     bool cheaper_as_leaf(std::size_t rays, std::size_t triangles) const {
         const auto log2_triangles = static_cast<std::size_t>(std::bit_width(triangles));
-        return rays * triangles < options_.parallel_min_work &&
+        return rays * triangles <
+                   std::min(options_.leaf_cost_max_work, options_.parallel_min_work) &&
                16 * 16 * rays <=
                    options_.leaf_cost_ratio * lanes_ * lanes_ * log2_triangles;
     }

@@ -46,7 +46,8 @@ struct DacrtOptions {
     std::size_t leaf_max_triangles = 8;
     /// trace_dacrt only: a node is also a leaf when it has few rays for its triangles, at
     /// most leaf_cost_ratio x log2(triangles) (rounded up), and rays x triangles is below
-    /// parallel_min_work (so a node that may spawn tasks is never made a leaf by cost).
+    /// leaf_cost_max_work and parallel_min_work (so a node that may spawn tasks is never
+    /// made a leaf by cost).
     /// Splitting such a node all the way down costs about log2(triangles) passes of binning
     /// and partitioning over its triangles, and one triangle's share of a pass costs about
     /// as much as 12 to 24 ray-triangle tests of the 16-lane leaf (measured, see
@@ -118,6 +119,13 @@ struct DacrtOptions {
     /// keys (a key window, docs/tracer.md, "Key windows"). It changes no answer. (Last in
     /// the struct, so that scripts/ab-builds can still pass these options to older builds.)
     std::size_t window_min_rays = std::size_t{1} << 15;
+
+    /// trace_dacrt only: a leaf by cost (leaf_cost_ratio) tests fewer pairs than this, as
+    /// well as fewer than parallel_min_work. With the AVX-512 leaf on a Zen 5 host, a cap of
+    /// 2^13 pairs took 3-7% off the full dragon's frames against parallel_min_work's 2^16
+    /// alone (docs/performance.md, "Smaller leaves by cost"). (Last in the struct, as
+    /// window_min_rays is.)
+    std::size_t leaf_cost_max_work = std::size_t{1} << 13;
 };
 
 /// Per-call counters, for benchmarks and tests of the recursion itself.
