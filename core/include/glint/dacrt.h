@@ -122,9 +122,9 @@ struct DacrtOptions {
 
     /// trace_dacrt only: a leaf by cost (leaf_cost_ratio) tests fewer pairs than this, as
     /// well as fewer than parallel_min_work. With the AVX-512 leaf on a Zen 5 host, a cap of
-    /// 2^13 pairs took 3-7% off the full dragon's frames against parallel_min_work's 2^16
-    /// alone (docs/performance.md, "Smaller leaves by cost"). (Last in the struct, as
-    /// window_min_rays is.)
+    /// 2^13 pairs made the full dragon's frames 1.06-1.08x as fast as parallel_min_work's
+    /// 2^16 alone, and the smaller dragons' 1.00-1.04x (docs/performance.md, "Smaller
+    /// leaves by cost"). (Last in the struct, as window_min_rays is.)
     std::size_t leaf_cost_max_work = std::size_t{1} << 13;
 };
 
