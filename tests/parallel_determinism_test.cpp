@@ -313,7 +313,9 @@ TEST(ParallelDacrt, CostRuleMakesEarlierLeavesWithTheSameAnswers) {
 // leaf_cost_max_work caps the leaves by cost: a cap of one pair leaves the thesis's rule
 // alone, and a larger cap only turns more subtrees into single leaves, each of which tests
 // at least the pairs its subtree did. On one thread the culling order is fixed, so the
-// counts move one way only; the answers are the oracle's at every cap.
+// counts move one way only; the answers are the oracle's at every cap. (Under
+// ThreadSanitizer a fork runs on its own thread whatever the arena, task_sync.h, and the
+// culling order varies: there the answers alone are checked.)
 TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
     const FlatScene flat = testing::make_soup(SoupKind::clustered, 6000, 59);
     const auto rays = testing::mixed_rays(flat, 1500, 61);
@@ -322,6 +324,7 @@ TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
     DacrtOptions thesis_rule;
     thesis_rule.leaf_cost_ratio = 0;
     const CountedTrace thesis = trace_counted(1, flat, rays, thesis_rule);
+    const bool one_thread = thesis.usable == 1;
     DacrtStats previous = thesis.stats;
     for (std::size_t cap : {std::size_t{1}, std::size_t{1} << 10, std::size_t{1} << 13,
                             std::size_t{1} << 16}) {
@@ -329,6 +332,7 @@ TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
         options.leaf_cost_max_work = cap;
         const CountedTrace capped = trace_counted(1, flat, rays, options);
         EXPECT_TRUE(testing::hits_identical(expected, capped.hits)) << "cap " << cap;
+        if (!one_thread) continue;
         EXPECT_LE(capped.stats.leaves, previous.leaves) << "cap " << cap;
         EXPECT_GE(capped.stats.pair_tests, previous.pair_tests) << "cap " << cap;
         if (cap == 1) {
@@ -337,7 +341,7 @@ TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
         }
         previous = capped.stats;
     }
-    EXPECT_LT(previous.leaves, thesis.stats.leaves);  // the rule acts at the largest cap
+    if (one_thread) EXPECT_LT(previous.leaves, thesis.stats.leaves);  // the rule acts
 }
 
 // triangles_split counts every triangle of every node that splits: the root's all, and
