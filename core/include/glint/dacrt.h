@@ -116,15 +116,16 @@ struct DacrtOptions {
     /// trace_dacrt only, at more than one thread: a child of a spawning split with no fork
     /// above it (the root's) that is one leaf of at least this many rays lowers their keys
     /// with no lock (not under their stripes' locks) until the other child's tasks write
-    /// keys (a key window, docs/tracer.md, "Key windows"). It changes no answer. (Last in
-    /// the struct, so that scripts/ab-builds can still pass these options to older builds.)
+    /// keys (a key window, docs/tracer.md, "Key windows"). It changes no answer. (New
+    /// options go at the end of the struct, so that scripts/ab-builds can still pass these
+    /// options to older builds.)
     std::size_t window_min_rays = std::size_t{1} << 15;
 
     /// trace_dacrt only: a leaf by cost (leaf_cost_ratio) tests fewer pairs than this, as
     /// well as fewer than parallel_min_work. With the AVX-512 leaf on a Zen 5 host, a cap of
     /// 2^13 pairs made the full dragon's frames 1.06-1.08x as fast as parallel_min_work's
     /// 2^16 alone, and the smaller dragons' 1.00-1.04x (docs/performance.md, "Smaller
-    /// leaves by cost"). (Last in the struct, as window_min_rays is.)
+    /// leaves by cost").
     std::size_t leaf_cost_max_work = std::size_t{1} << 13;
 };
 
