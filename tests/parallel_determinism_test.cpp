@@ -341,7 +341,9 @@ TEST(ParallelDacrt, CostRuleCapBoundsItsLeaves) {
         }
         previous = capped.stats;
     }
-    if (one_thread) EXPECT_LT(previous.leaves, thesis.stats.leaves);  // the rule acts
+    if (one_thread) {
+        EXPECT_LT(previous.leaves, thesis.stats.leaves);  // the rule acts
+    }
 }
 
 // triangles_split counts every triangle of every node that splits: the root's all, and

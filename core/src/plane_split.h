@@ -223,12 +223,15 @@ SideSplit place_with_bounds(std::span<const Triangle> tris, std::size_t begin, s
 /// front, their right ones from the end) without the count's read of every triangle: a split
 /// whose task has no idle thread to share it with gains nothing from chunks.
 /// count_left(begin, end) counts the left ones of tris[begin, end); place(begin, end, left,
-/// right) places them from out[left] up and out[right - 1] down and returns their SideSplit.
+/// right, left_end, right_begin) places them from out[left] up and out[right - 1] down and
+/// returns their SideSplit. Its slots are out[left, left_end) and out[right_begin, right):
+/// no other call writes them, so it may write any of them before it writes a triangle
+/// there (a chunk's are exactly its triangles' slots; one pass owns the whole node).
 template <typename CountLeft, typename Place>
 SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Place& place,
                           bool in_parallel) {
     const std::size_t chunks = triangle_chunks(n);
-    if (chunks <= 1 || !in_parallel) return place(0, n, 0, n);
+    if (chunks <= 1 || !in_parallel) return place(0, n, 0, n, n, 0);
 
     std::vector<std::size_t> left_before(chunks + 1, 0);
     parallel_for_index(
@@ -245,7 +248,10 @@ SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Plac
         [&](std::size_t c) {
             const TriangleChunk chunk = triangle_chunk(c, n);
             const std::size_t right_before = chunk.begin - left_before[c];
-            parts[c] = place(chunk.begin, chunk.end, left_before[c], n - right_before);
+            const std::size_t left_count = left_before[c + 1] - left_before[c];
+            const std::size_t right_count = chunk.end - chunk.begin - left_count;
+            parts[c] = place(chunk.begin, chunk.end, left_before[c], n - right_before,
+                             left_before[c + 1], n - right_before - right_count);
         },
         1);
     SideSplit split{left_before[chunks], {}, {}};
@@ -258,13 +264,15 @@ SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Plac
 
 /// The passes over a run of a node's triangles, per ISA; every ISA's give the same bits
 /// (simd/triangle_kernels_avx2.cpp, _avx512.cpp). For a plane: how many go left, and placing
-/// them as split_in_chunks's `place` does. For large-triangle isolation: scan_right by a
+/// them as split_in_chunks's `place` does (out[left, left_end) and out[right_begin, right)
+/// are the call's own, to write before their triangles, or not at all). For large-triangle isolation: scan_right by a
 /// LargeTest, with the indices offset by `first` (the run's place in its node). And the
 /// bounds of a run.
 struct TriangleKernels {
     std::size_t (*count_left)(std::span<const Triangle> tris, const SplitPlane& plane);
     SideSplit (*place)(std::span<const Triangle> tris, const SplitPlane& plane, Triangle* out,
-                       std::size_t left, std::size_t right);
+                       std::size_t left, std::size_t right, std::size_t left_end,
+                       std::size_t right_begin);
     void (*scan_large)(std::span<const Triangle> tris, std::size_t first,
                        const LargeTest& is_large, std::size_t max_right, RightScan& out);
     NodeBounds (*bounds)(std::span<const Triangle> tris);
@@ -277,7 +285,8 @@ inline std::size_t count_left_of_plane(std::span<const Triangle> tris, const Spl
     return left;
 }
 inline SideSplit place_by_plane(std::span<const Triangle> tris, const SplitPlane& plane,
-                                Triangle* out, std::size_t left, std::size_t right) {
+                                Triangle* out, std::size_t left, std::size_t right,
+                                std::size_t /*left_end*/, std::size_t /*right_begin*/) {
     return place_with_bounds(
         tris, 0, tris.size(), [&](const Triangle& t) { return plane.goes_left(t); }, out, left,
         right);
@@ -299,8 +308,10 @@ inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
         [&](std::size_t begin, std::size_t end) {
             return kernels.count_left(tris.subspan(begin, end - begin), plane);
         },
-        [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right) {
-            return kernels.place(tris.subspan(begin, end - begin), plane, out, left, right);
+        [&](std::size_t begin, std::size_t end, std::size_t left, std::size_t right,
+            std::size_t left_end, std::size_t right_begin) {
+            return kernels.place(tris.subspan(begin, end - begin), plane, out, left, right,
+                                 left_end, right_begin);
         },
         in_parallel);
 }

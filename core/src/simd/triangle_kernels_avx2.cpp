@@ -183,7 +183,8 @@ std::size_t count_left_of_plane_avx2(std::span<const Triangle> tris, const Split
 }
 
 SideSplit place_by_plane_avx2(std::span<const Triangle> tris, const SplitPlane& split,
-                              Triangle* out, std::size_t left, std::size_t right) {
+                              Triangle* out, std::size_t left, std::size_t right,
+                              std::size_t /*left_end*/, std::size_t /*right_begin*/) {
     const Plane plane(split);
     const PairMasks masks;
     Side left_side, right_side;

@@ -5,15 +5,20 @@
 // lo, so one add gives lo + hi (centroid2, which fits 16 bits: triangle_grid.h) and one
 // subtract the extent, on every axis of four triangles.
 //
-// The sides come in runs (plane_split.h), and large triangles are few, so most groups of
-// four go one way: such a group is stored whole and extends one side's bounds, unmasked. A
-// mixed group compresses each side in a register and stores it with a mask (AMD's Zen 4 and
-// 5 run a compressing store to memory in microcode, many times slower). The right side's
-// triangles are reversed first, so that, as in place_sides, it is written from the end down
-// in order. Bounds are 16-bit minima and maxima, converted to floats at the end: the same
-// values as the one-at-a-time pass, whose floats hold the same integers. The output is
-// therefore the baseline's, bit for bit. In L2, on runs like the full dragon's, placing
-// takes 0.55 ns a triangle where the baseline takes 1.3 (one thread).
+// The sides mostly come in runs (plane_split.h), and large triangles are few. Placing takes
+// blocks of four groups: a block whose sixteen go one way is stored whole and extends one
+// side's bounds, unmasked. In any other block each group's two sides are packed by a
+// permute, the left ones to the bottom of a register, the right ones reversed to its top
+// (so that, as in place_sides, that side is written from the end down in order), and each
+// register is stored whole: the slots past a side's triangles fall in the gap between the
+// sides, which later stores fill. Within 32 slots of the sides meeting, and in the last
+// groups, a group is compressed and stored with a mask instead. Whole stores and a branch a
+// block, not a group: on the full dragon's first split, whose side changes every 12
+// triangles, masked stores and a branch a group took 2.5 times as long (below). Bounds are
+// 16-bit minima and maxima, converted to floats at the end: the same values as the
+// one-at-a-time pass, whose floats hold the same integers. The output is therefore the
+// baseline's, bit for bit. (AMD's Zen 4 and 5 run a compressing store to memory in
+// microcode, many times slower, so the masked path compresses in a register.)
 //
 // Everything defined between the pragmas is compiled for AVX-512 F and BW and BMI2; the
 // shared headers come first (see kernels_avx512.cpp).
@@ -63,6 +68,30 @@ constexpr GroupMasks kMasks;
 
 // The group's four triangles in reverse order.
 __m512i reversed(__m512i v) { return _mm512_shuffle_i64x2(v, v, _MM_SHUFFLE(0, 1, 2, 3)); }
+
+// For the four bits of a group's triangles, the 64-bit lanes that pack them for a whole
+// store: `low` puts those triangles at the bottom of the register, in order; `high` puts
+// them at its top, reversed (the last of them in the lowest of those slots). The other lanes
+// repeat triangle 0, whatever it is: they land in the gap between the sides.
+struct PackTables {
+    alignas(64) std::array<std::array<std::int64_t, 8>, 16> low{}, high{};
+
+    constexpr PackTables() {
+        for (unsigned m = 0; m < 16; ++m) {
+            std::size_t low_slot = 0, high_slot = 3;
+            for (unsigned k = 0; k < 4; ++k) {
+                if (((m >> k) & 1) == 0) continue;
+                low[m][2 * low_slot] = 2 * k;
+                low[m][2 * low_slot + 1] = 2 * k + 1;
+                ++low_slot;
+                high[m][2 * high_slot] = 2 * k;
+                high[m][2 * high_slot + 1] = 2 * k + 1;
+                --high_slot;
+            }
+        }
+    }
+};
+constexpr PackTables kPack;
 
 // A group of four triangles and what every pass needs of it, in 16-bit lanes 0-2 of each
 // 128-bit lane: lo + hi (centroid2) and hi - lo (the extent).
@@ -176,39 +205,109 @@ std::size_t count_left_of_plane_avx512(std::span<const Triangle> tris, const Spl
     return left;
 }
 
-SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane& split,
-                                Triangle* out, std::size_t left, std::size_t right) {
-    const Plane plane(split);
+// Where placing writes: the next slot of each side (the left side's grows up from `left`,
+// the right side's down from `right`, exclusive), and both sides' bounds.
+struct Placing {
+    Triangle* out;
+    std::size_t left, right;
     Side left_side, right_side;
-    for_each_group(tris, [&](const Group& g, unsigned valid, std::size_t) {
-        const __m512i v = g.v;
-        const unsigned to_left = plane.left_of(g.centroid2) & valid;
-        const unsigned to_right = valid & ~to_left;
-        if (valid == 15 && to_left == 15) {
-            left_side.add_all(g);
-            _mm512_storeu_si512(out + left, v);
-            left += 4;
-            return;
+};
+
+// A group `to_left` of whose `valid` triangles go left, writing only its triangles' slots:
+// whole if they all go one way, else with masked stores.
+[[gnu::always_inline]] inline void place_group(const Group& g, unsigned to_left,
+                                               unsigned valid, Placing& p) {
+    const unsigned to_right = valid & ~to_left;
+    if (valid == 15 && to_left == 15) {
+        p.left_side.add_all(g);
+        _mm512_storeu_si512(p.out + p.left, g.v);
+        p.left += 4;
+        return;
+    }
+    if (valid == 15 && to_right == 15) {
+        p.right_side.add_all(g);
+        p.right -= 4;
+        _mm512_storeu_si512(p.out + p.right, reversed(g.v));
+        return;
+    }
+    p.left_side.add(g, to_left);
+    p.right_side.add(g, to_right);
+    const auto left_count = static_cast<unsigned>(std::popcount(to_left));
+    const auto right_count = static_cast<unsigned>(std::popcount(to_right));
+    _mm512_mask_storeu_epi64(p.out + p.left, kMasks.qwords[(1u << left_count) - 1],
+                             _mm512_maskz_compress_epi64(kMasks.qwords[to_left], g.v));
+    p.left += left_count;
+    p.right -= right_count;
+    _mm512_mask_storeu_epi64(
+        p.out + p.right, kMasks.qwords[(1u << right_count) - 1],
+        _mm512_maskz_compress_epi64(kMasks.qwords[kMasks.reversed[to_right]], reversed(g.v)));
+}
+
+// A whole group with whole stores, which write up to three slots past each side's end.
+[[gnu::always_inline]] inline void place_group_whole(const Group& g, unsigned to_left,
+                                                     Placing& p) {
+    const unsigned to_right = 15u & ~to_left;
+    p.left_side.add(g, to_left);
+    p.right_side.add(g, to_right);
+    _mm512_storeu_si512(p.out + p.left, _mm512_permutexvar_epi64(
+                                            _mm512_load_si512(kPack.low[to_left].data()), g.v));
+    _mm512_storeu_si512(p.out + p.right - 4,
+                        _mm512_permutexvar_epi64(
+                            _mm512_load_si512(kPack.high[to_right].data()), g.v));
+    p.left += static_cast<unsigned>(std::popcount(to_left));
+    p.right -= static_cast<unsigned>(std::popcount(to_right));
+}
+
+// Runs of at least this many triangles are placed in blocks of 16 (see the top of the
+// file): the runs of one side are longest in large nodes, which take their order from the
+// scene's (a mesh's order follows one axis, so a split across it changes sides often), not
+// from splits above that sorted them. Smaller runs are placed a group at a time.
+constexpr std::size_t kBlocksFrom = std::size_t{1} << 15;
+
+SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane& split,
+                                Triangle* out, std::size_t left, std::size_t right,
+                                std::size_t left_end, std::size_t right_begin) {
+    const Plane plane(split);
+    Placing p{out, left, right, Side(), Side()};
+    constexpr std::size_t kBlock = 16;  // triangles: four groups
+    const std::size_t n = tris.size();
+    std::size_t i = 0;
+    for (; n >= kBlocksFrom && i + kBlock <= n; i += kBlock) {
+        const Group g[4] = {Group(_mm512_loadu_si512(tris.data() + i)),
+                            Group(_mm512_loadu_si512(tris.data() + i + 4)),
+                            Group(_mm512_loadu_si512(tris.data() + i + 8)),
+                            Group(_mm512_loadu_si512(tris.data() + i + 12))};
+        unsigned to_left[4], block_left = 0;
+        for (unsigned k = 0; k < 4; ++k) {
+            to_left[k] = plane.left_of(g[k].centroid2);
+            block_left |= to_left[k] << (4 * k);
         }
-        if (valid == 15 && to_right == 15) {
-            right_side.add_all(g);
-            right -= 4;
-            _mm512_storeu_si512(out + right, reversed(v));
-            return;
+        if (block_left == 0xFFFFu) {
+            for (std::size_t k = 0; k < 4; ++k) {
+                p.left_side.add_all(g[k]);
+                _mm512_storeu_si512(p.out + p.left + 4 * k, g[k].v);
+            }
+            p.left += kBlock;
+        } else if (block_left == 0) {
+            for (std::size_t k = 0; k < 4; ++k) {
+                p.right_side.add_all(g[k]);
+                _mm512_storeu_si512(p.out + p.right - 4 * (k + 1), reversed(g[k].v));
+            }
+            p.right -= kBlock;
+        } else if (p.left + kBlock <= left_end && right_begin + kBlock <= p.right &&
+                   p.right - p.left >= 2 * kBlock) {
+            // The block's stores reach at most 16 slots past each side's end, which must be
+            // the call's own, and where the sides share the slots between them (one pass
+            // over a node), 32 free ones keep what each side writes off the other's.
+            for (unsigned k = 0; k < 4; ++k) place_group_whole(g[k], to_left[k], p);
+        } else {
+            for (unsigned k = 0; k < 4; ++k) place_group(g[k], to_left[k], 15u, p);
         }
-        left_side.add(g, to_left);
-        right_side.add(g, to_right);
-        const auto left_count = static_cast<unsigned>(std::popcount(to_left));
-        const auto right_count = static_cast<unsigned>(std::popcount(to_right));
-        _mm512_mask_storeu_epi64(out + left, kMasks.qwords[(1u << left_count) - 1],
-                                 _mm512_maskz_compress_epi64(kMasks.qwords[to_left], v));
-        left += left_count;
-        right -= right_count;
-        _mm512_mask_storeu_epi64(
-            out + right, kMasks.qwords[(1u << right_count) - 1],
-            _mm512_maskz_compress_epi64(kMasks.qwords[kMasks.reversed[to_right]], reversed(v)));
+    }
+    for_each_group(tris.subspan(i), [&](const Group& g, unsigned valid, std::size_t) {
+        place_group(g, plane.left_of(g.centroid2) & valid, valid, p);
     });
-    return {left_side.count, left_side.finish(), right_side.finish()};
+    return {p.left_side.count, p.left_side.finish(), p.right_side.finish()};
 }
 
 // scan_right by a LargeTest: extent on its axis above `half`. The extent is a whole number
