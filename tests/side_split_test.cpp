@@ -106,15 +106,16 @@ std::vector<std::uint32_t> ids_of(std::span<const Triangle> tris) {
     return ids;
 }
 
-// An ISA's triangle kernels against the baseline's, bit for bit: the placed triangles, the
-// count and both sides' bounds, for node sizes around the AVX2 pair, the AVX-512 group of
-// four and the chunk, triangles in runs of one side (sorted, the fast path) and mixed
-// (shuffled), and planes that send everything to one side; large-triangle isolation; a
-// run's bounds.
+// An ISA's triangle kernels against the baseline's, bit for bit: the placed triangles (in
+// chunks and in one pass), the count and both sides' bounds, for node sizes around the AVX2
+// pair, the AVX-512 group of four and the chunk (from which AVX-512 places blocks of 16),
+// triangles in runs of one side (sorted, the fast path) and mixed (shuffled), and planes
+// that send everything to one side; large-triangle isolation; a run's bounds.
 void expect_baselines_bits(const TriangleKernels& kernels) {
     for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3},
                                     std::size_t{4}, std::size_t{5}, std::size_t{7},
                                     std::size_t{13}, std::size_t{64}, std::size_t{333},
+                                    2 * kParallelTriangleChunk,
                                     2 * kParallelTriangleChunk + 6}) {
         const FlatScene flat =
             testing::make_soup(testing::SoupKind::huge_and_tiny, count, count + 5);
@@ -154,18 +155,24 @@ void expect_baselines_bits(const TriangleKernels& kernels) {
                     const std::string where = std::to_string(count) + " triangles, axis " +
                                               std::to_string(axis) + ", position " +
                                               std::to_string(position);
-                    std::vector<Triangle> expected(count), actual(count);
+                    std::vector<Triangle> expected(count);
                     const SideSplit a =
                         split_by_plane(*tris, expected.data(), plane, kBaselineTriangleKernels);
-                    const SideSplit b = split_by_plane(*tris, actual.data(), plane, kernels);
-                    EXPECT_EQ(a.left_count, b.left_count) << where;
                     EXPECT_EQ(kernels.count_left(*tris, plane), a.left_count) << where;
-                    EXPECT_EQ(std::memcmp(expected.data(), actual.data(),
-                                          count * sizeof(Triangle)),
-                              0)
-                        << where << ": placed differently";
-                    EXPECT_TRUE(same_bits(a.left, b.left) && same_bits(a.right, b.right))
-                        << where << ": bounds differ";
+                    // In chunks, and in one pass, whose stores may use the whole node.
+                    for (const bool in_chunks : {true, false}) {
+                        std::vector<Triangle> actual(count);
+                        const SideSplit b =
+                            split_by_plane(*tris, actual.data(), plane, kernels, in_chunks);
+                        const std::string how = where + (in_chunks ? ", chunks" : ", one pass");
+                        EXPECT_EQ(a.left_count, b.left_count) << how;
+                        EXPECT_EQ(std::memcmp(expected.data(), actual.data(),
+                                              count * sizeof(Triangle)),
+                                  0)
+                            << how << ": placed differently";
+                        EXPECT_TRUE(same_bits(a.left, b.left) && same_bits(a.right, b.right))
+                            << how << ": bounds differ";
+                    }
                 }
             }
         }

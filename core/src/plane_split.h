@@ -265,9 +265,9 @@ SideSplit split_in_chunks(std::size_t n, const CountLeft& count_left, const Plac
 /// The passes over a run of a node's triangles, per ISA; every ISA's give the same bits
 /// (simd/triangle_kernels_avx2.cpp, _avx512.cpp). For a plane: how many go left, and placing
 /// them as split_in_chunks's `place` does (out[left, left_end) and out[right_begin, right)
-/// are the call's own, to write before their triangles, or not at all). For large-triangle isolation: scan_right by a
-/// LargeTest, with the indices offset by `first` (the run's place in its node). And the
-/// bounds of a run.
+/// are the call's own, to write before their triangles, or not at all). For large-triangle
+/// isolation: scan_right by a LargeTest, with the indices offset by `first` (the run's place
+/// in its node). And the bounds of a run.
 struct TriangleKernels {
     std::size_t (*count_left)(std::span<const Triangle> tris, const SplitPlane& plane);
     SideSplit (*place)(std::span<const Triangle> tris, const SplitPlane& plane, Triangle* out,

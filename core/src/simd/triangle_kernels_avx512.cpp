@@ -5,20 +5,23 @@
 // lo, so one add gives lo + hi (centroid2, which fits 16 bits: triangle_grid.h) and one
 // subtract the extent, on every axis of four triangles.
 //
-// The sides mostly come in runs (plane_split.h), and large triangles are few. Placing takes
-// blocks of four groups: a block whose sixteen go one way is stored whole and extends one
-// side's bounds, unmasked. In any other block each group's two sides are packed by a
-// permute, the left ones to the bottom of a register, the right ones reversed to its top
-// (so that, as in place_sides, that side is written from the end down in order), and each
-// register is stored whole: the slots past a side's triangles fall in the gap between the
-// sides, which later stores fill. Within 32 slots of the sides meeting, and in the last
-// groups, a group is compressed and stored with a mask instead. Whole stores and a branch a
-// block, not a group: on the full dragon's first split, whose side changes every 12
-// triangles, masked stores and a branch a group took 2.5 times as long (below). Bounds are
-// 16-bit minima and maxima, converted to floats at the end: the same values as the
-// one-at-a-time pass, whose floats hold the same integers. The output is therefore the
-// baseline's, bit for bit. (AMD's Zen 4 and 5 run a compressing store to memory in
-// microcode, many times slower, so the masked path compresses in a register.)
+// The sides mostly come in runs (plane_split.h), and large triangles are few, so most groups
+// of four go one way: such a group is stored whole and extends one side's bounds, unmasked.
+// A mixed group compresses each side in a register and stores it with a mask (AMD's Zen 4
+// and 5 run a compressing store to memory in microcode, many times slower). The right
+// side's triangles are reversed first, so that, as in place_sides, it is written from the
+// end down in order. A large node, which takes its order from the scene's rather than from
+// splits above it, may change sides every few triangles (the full dragon's first split,
+// every 12), and a branch a group then mispredicts often: its triangles go in blocks of
+// four groups, with one branch a block. A block whose sixteen go one way is stored whole;
+// in any other, each group's two sides are packed by a permute, the left ones to the
+// bottom of a register, the right ones reversed to its top, and each register is stored
+// whole. The slots such a store writes past its side's triangles are the call's own
+// (TriangleKernels::place) and are filled by later stores; where too few of those remain,
+// a block goes a group at a time. On the full dragon's first split that took 0.6 instead
+// of 1.5 ms (docs/tracer.md, "The triangle kernels"). Bounds are 16-bit minima and maxima,
+// converted to floats at the end: the same values as the one-at-a-time pass, whose floats
+// hold the same integers. The output is therefore the baseline's, bit for bit.
 //
 // Everything defined between the pragmas is compiled for AVX-512 F and BW and BMI2; the
 // shared headers come first (see kernels_avx512.cpp).
@@ -258,10 +261,11 @@ struct Placing {
     p.right -= static_cast<unsigned>(std::popcount(to_right));
 }
 
-// Runs of at least this many triangles are placed in blocks of 16 (see the top of the
-// file): the runs of one side are longest in large nodes, which take their order from the
-// scene's (a mesh's order follows one axis, so a split across it changes sides often), not
-// from splits above that sorted them. Smaller runs are placed a group at a time.
+// Nodes of at least this many triangles are placed in blocks of 16 (see the top of the
+// file): the sides change most often in large nodes, which take their order from the
+// scene's (a mesh's order follows one axis, so a split across it changes sides often)
+// rather than from splits above them, which sorted smaller ones into runs. Those are placed
+// a group at a time.
 constexpr std::size_t kBlocksFrom = std::size_t{1} << 15;
 
 SideSplit place_by_plane_avx512(std::span<const Triangle> tris, const SplitPlane& split,
