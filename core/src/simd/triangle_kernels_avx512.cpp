@@ -75,7 +75,7 @@ __m512i reversed(__m512i v) { return _mm512_shuffle_i64x2(v, v, _MM_SHUFFLE(0, 1
 // For the four bits of a group's triangles, the 64-bit lanes that pack them for a whole
 // store: `low` puts those triangles at the bottom of the register, in order; `high` puts
 // them at its top, reversed (the last of them in the lowest of those slots). The other lanes
-// repeat triangle 0, whatever it is: they land in the gap between the sides.
+// repeat triangle 0, whatever it is: they land in slots that later stores fill.
 struct PackTables {
     alignas(64) std::array<std::array<std::int64_t, 8>, 16> low{}, high{};
 
