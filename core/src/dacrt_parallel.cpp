@@ -194,6 +194,7 @@ public:
             total.most_copied = std::max(total.most_copied, s->stats.most_copied);
             total.window_leaves += s->stats.window_leaves;
             total.chunked_in_place += s->stats.chunked_in_place;
+            total.leaves_on_every_thread += s->stats.leaves_on_every_thread;
         }
         return total;
     }
@@ -381,10 +382,36 @@ public:
         assert(scratch.copies_held == 0 && far_scratch.copies_held == 0);
         scratch.task_rays = filtered.near.count;
         far_scratch.task_rays = filtered.far.count;
+        const std::size_t near_tris = near_end - near_begin, far_tris = far_end - far_begin;
+        // A child that is a leaf which ends soon, where no other task runs and other threads
+        // may help (at the root of a room with many triangles: its large ones), runs first,
+        // its rays in batches on every thread, and then the other child with the whole
+        // share, still alone (docs/tracer.md, "A short leaf on every thread").
+        if (alone && share > 1) {
+            const bool near_short = leaf_that_ends_soon(filtered.near.count, near_tris, far_tris);
+            const bool far_short =
+                !near_short && leaf_that_ends_soon(filtered.far.count, far_tris, near_tris);
+            if (near_short || far_short) {
+                ++stats.leaves_on_every_thread;
+                if (near_short) {
+                    leaf_on_every_thread(splitter_.range(split.array, near_begin, near_end),
+                                         near_rays.first(filtered.near.count), depth + 1);
+                    // As in a serial node, the near child's hits cull the far child's copy.
+                    lower_tfar_to_keys_in_chunks(far_rays.first(filtered.far.count));
+                    far_child(far_rays, filtered.far, far_scratch, true, true, share);
+                } else {
+                    leaf_on_every_thread(splitter_.range(split.array, far_begin, far_end),
+                                         far_rays.first(filtered.far.count), depth + 1);
+                    near_child(near_rays, filtered.near, scratch, true, true, share);
+                }
+                pool_.release(far_scratch);
+                if (near_scratch) pool_.release(*near_scratch);
+                return;
+            }
+        }
         // A child that is one leaf of many rays, where no other task runs (at the root: the
         // large triangles of a room, which every ray tests), lowers its keys plainly in a
         // key window (key_window.h) until the other child's tasks write keys too.
-        const std::size_t near_tris = near_end - near_begin, far_tris = far_end - far_begin;
         const bool near_in_window = alone && window_leaf(filtered.near.count, near_tris);
         const bool far_in_window =
             alone && !near_in_window && window_leaf(filtered.far.count, far_tris);
@@ -534,6 +561,14 @@ private:
         }
     }
 
+    /// lower_tfar_to_keys in parallel chunks of kSplitChunk rays.
+    void lower_tfar_to_keys_in_chunks(simd::RayStream rays) const {
+        parallel_for_index(chunk_count(rays.size), [&](std::size_t c) {
+            const auto [begin, end] = chunk_range(c, rays.size);
+            lower_tfar_to_keys(rays.part(begin, end));
+        }, 1);
+    }
+
     /// Whether a child of `rays` rays and `triangles` triangles is a leaf that ends before its
     /// sibling of `sibling_triangles` triangles has split them: one that tests fewer pairs.
     bool leaf_that_ends_soon(std::size_t rays, std::size_t triangles,
@@ -554,11 +589,22 @@ private:
         scratch.stats.max_depth = std::max(scratch.stats.max_depth, depth);
         KeyWindow::Owner owner(key_window_);
         for (std::size_t begin = 0; begin < rays.size; begin += kSplitChunk) {
-            simd::RayStream batch;
-            for (int f = 0; f < simd::kRayFields; ++f) batch.fields[f] = rays.fields[f] + begin;
-            batch.size = std::min(rays.size - begin, kSplitChunk);
-            leaf(triangles, batch, scratch, owner.plain());
+            leaf(triangles, rays.part(begin, std::min(rays.size, begin + kSplitChunk)), scratch,
+                 owner.plain());
         }
+    }
+
+    /// A leaf at `depth` where no other task runs, its rays in batches of kSplitChunk on
+    /// every thread: each batch lowers its own rays' keys, with no lock.
+    void leaf_on_every_thread(std::span<const Triangle> triangles, simd::RayStream rays,
+                              std::size_t depth) {
+        parallel_for_index(chunk_count(rays.size), [&](std::size_t c) {
+            const auto [begin, end] = chunk_range(c, rays.size);
+            TaskScratch& batch_scratch = pool_.acquire(0, depth);
+            batch_scratch.stats.max_depth = std::max(batch_scratch.stats.max_depth, depth);
+            leaf(triangles, rays.part(begin, end), batch_scratch, /*plain_keys=*/true);
+            pool_.release(batch_scratch);
+        }, 1);
     }
 
     /// `plain_keys`: whether no other task can write these rays' keys meanwhile.

@@ -142,6 +142,8 @@ struct DacrtStats {
     std::size_t window_leaves = 0;   // leaves traced in a key window (plain key stores)
     std::size_t chunked_in_place = 0;  // children of chunked splits that kept every ray,
                                        // which traced their parent's stream, not a copy
+    std::size_t leaves_on_every_thread = 0;  // short leaves traced first, their rays in
+                                             // batches on every thread, before the sibling
 };
 
 /// The thesis's serial tracer, as written: traces every ray; hits.size() must equal

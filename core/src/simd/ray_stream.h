@@ -56,6 +56,13 @@ struct RayStream {
         prefix.size = n;
         return prefix;
     }
+    /// Records [begin, end).
+    RayStream part(std::size_t begin, std::size_t end) const {
+        RayStream range;
+        for (int f = 0; f < kRayFields; ++f) range.fields[f] = fields[f] + begin;
+        range.size = end - begin;
+        return range;
+    }
     Vec3 origin(std::size_t i) const { return {fields[ox][i], fields[oy][i], fields[oz][i]}; }
     Vec3 direction(std::size_t i) const { return {fields[dx][i], fields[dy][i], fields[dz][i]}; }
     std::uint32_t ray_id(std::size_t i) const { return std::bit_cast<std::uint32_t>(fields[id][i]); }
