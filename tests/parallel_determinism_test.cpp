@@ -157,10 +157,10 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
 
 // A child whose sibling is a leaf that ends soon keeps its parent's share of the threads, so
 // that it splits in chunks too: here the root splits off a floor's two large triangles, a
-// leaf of fewer pairs than the cluster of small triangles above it has triangles. The
-// answers stay the oracle's at every thread count, and where threads may help, the
-// cluster's split runs in chunks as well as the root's (by depth alone, at two threads,
-// the root's would be the only one).
+// leaf of fewer pairs than the cluster of small triangles above it has triangles, which
+// runs first on every thread. The answers stay the oracle's at every thread count, and
+// where threads may help, the cluster's split runs in chunks as well as the root's (by
+// depth alone, at two threads, the root's would be the only one).
 TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
@@ -188,6 +188,42 @@ TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
             EXPECT_EQ(stats.chunked_splits, 0u);
         } else {
             EXPECT_GE(stats.chunked_splits, 2u) << threads << " threads";
+        }
+    }
+}
+
+// Such a short leaf, where no other task runs, traces its rays in batches on every thread
+// before its sibling, each batch lowering its own rays' keys with no lock. Here the floor's
+// leaf has 12,000 rays, two batches, and a cluster of 30,000 small triangles above it. The
+// near child is the side that most rays start on: rays from the cluster's low corner make
+// the cluster the near child, those from its high corner the floor, whose hits then cull
+// the cluster's copy. The answers are the reference's for any thread count, and the leaf
+// runs on every thread wherever there is more than one.
+TEST(ParallelDacrt, ShortLeafRunsFirstOnEveryThread) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::array<Vec3, 3>> tris = {
+        {Vec3{-20, -1, -20}, Vec3{20, -1, -20}, Vec3{20, -1, 20}},
+        {Vec3{-20, -1, -20}, Vec3{20, -1, 20}, Vec3{-20, -1, 20}}};
+    for (int i = 0; i < 30000; ++i) {
+        const Vec3 a{2 * unit(rng) - 1, 2 * unit(rng), 2 * unit(rng) - 1};
+        tris.push_back({a, a + Vec3{0.03f, 0.01f, 0}, a + Vec3{0, 0.02f, 0.03f}});
+    }
+    const FlatScene flat = testing::make_flat(tris);
+    for (const float corner : {-1.0f, 0.0f}) {  // origins' x and z in [corner, corner + 1)
+        std::vector<Ray> rays(12000);
+        for (Ray& ray : rays) {
+            ray.origin = {corner + unit(rng), 5, corner + unit(rng)};
+            ray.direction = {0.1f * (unit(rng) - 0.5f), -1, 0.1f * (unit(rng) - 0.5f)};
+        }
+        std::vector<Hit> reference(rays.size());
+        trace_dacrt_reference(flat, rays, reference);
+        for (int threads : {1, 2, 3, 8, 17}) {
+            const auto [hits, stats, usable] = trace_counted(threads, flat, rays, {});
+            const std::string where = "rays from the corner at " + std::to_string(corner) +
+                                      ", " + std::to_string(threads) + " threads";
+            EXPECT_TRUE(testing::hits_identical(reference, hits)) << where;
+            EXPECT_EQ(stats.leaves_on_every_thread, usable > 1 ? 1u : 0u) << where;
         }
     }
 }
