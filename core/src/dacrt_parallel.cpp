@@ -20,6 +20,10 @@
 //    tests) lowers its keys with no lock at all in a key window (key_window.h), while the
 //    other child's tasks split their triangles and rays, which writes no key; the first of
 //    them to reach a leaf has the window closed first, and the leaf goes on with stripes.
+//    A leaf there that ends soon (fewer pairs than its sibling has triangles) runs first
+//    instead, its rays in batches on every thread, each batch lowering its own rays' keys
+//    plainly; then the sibling, with every thread: its first split is then shared, and no
+//    CPU reads alone the triangles that another will write over after the fork.
 //  - A split that runs its children in parallel filters for both in one pass and gives the
 //    far child its own copy of its rays (the near child permutes the parent's stream
 //    meanwhile), in a TaskScratch borrowed from a pool. Scratch belongs to tasks, not to
@@ -420,10 +424,9 @@ public:
             key_window_.open();
         }
         // The children's shares of the threads: half each, but a child whose sibling is a
-        // leaf that ends soon keeps the whole share, since the thread that takes that leaf
-        // is then free to help it. At the root of a room that child is the scene without its
-        // large triangles, whose split would otherwise run on one thread while the other
-        // waits (docs/tracer.md, "A child beside a short leaf").
+        // leaf that ends soon (here, beside other tasks; alone, the leaf ran first above)
+        // keeps the whole share, since the thread that takes that leaf is then free to help
+        // it (docs/tracer.md, "A child beside a short leaf").
         const std::size_t near_share =
             leaf_that_ends_soon(filtered.far.count, far_tris, near_tris) ? share : (share + 1) / 2;
         const std::size_t far_share =
