@@ -155,6 +155,20 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
     }
 }
 
+// A floor's two large triangles, 40 wide at y = -1, under a cluster of `count` small ones
+// in [-1, 1] x [y_low, y_low + 2] x [-1, 1].
+std::vector<std::array<Vec3, 3>> floor_under_cluster(int count, float y_low, std::mt19937& rng) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::array<Vec3, 3>> tris = {
+        {Vec3{-20, -1, -20}, Vec3{20, -1, -20}, Vec3{20, -1, 20}},
+        {Vec3{-20, -1, -20}, Vec3{20, -1, 20}, Vec3{-20, -1, 20}}};
+    for (int i = 0; i < count; ++i) {
+        const Vec3 a{2 * unit(rng) - 1, y_low + 2 * unit(rng), 2 * unit(rng) - 1};
+        tris.push_back({a, a + Vec3{0.05f, 0.02f, 0}, a + Vec3{0, 0.03f, 0.05f}});
+    }
+    return tris;
+}
+
 // A child whose sibling is a leaf that ends soon keeps its parent's share of the threads, so
 // that it splits in chunks too: here the root splits off a floor's two large triangles, a
 // leaf of fewer pairs than the cluster of small triangles above it has triangles, which
@@ -164,14 +178,7 @@ TEST(ParallelDacrt, SplitsInChunksChangeNothing) {
 TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<std::array<Vec3, 3>> tris = {
-        {Vec3{-20, -1, -20}, Vec3{20, -1, -20}, Vec3{20, -1, 20}},
-        {Vec3{-20, -1, -20}, Vec3{20, -1, 20}, Vec3{-20, -1, 20}}};
-    for (int i = 0; i < 6000; ++i) {
-        const Vec3 a{2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1};
-        tris.push_back({a, a + Vec3{0.05f, 0.02f, 0}, a + Vec3{0, 0.03f, 0.05f}});
-    }
-    const FlatScene flat = testing::make_flat(tris);
+    const FlatScene flat = testing::make_flat(floor_under_cluster(6000, -1.0f, rng));
     std::vector<Ray> rays(2000);  // 4000 pairs with the floor, against 6000 small triangles
     for (Ray& ray : rays) {
         ray.origin = {2 * unit(rng) - 1, 5, 2 * unit(rng) - 1};
@@ -202,14 +209,7 @@ TEST(ParallelDacrt, ChildBesideAShortLeafSplitsInChunks) {
 TEST(ParallelDacrt, ShortLeafRunsFirstOnEveryThread) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<std::array<Vec3, 3>> tris = {
-        {Vec3{-20, -1, -20}, Vec3{20, -1, -20}, Vec3{20, -1, 20}},
-        {Vec3{-20, -1, -20}, Vec3{20, -1, 20}, Vec3{-20, -1, 20}}};
-    for (int i = 0; i < 30000; ++i) {
-        const Vec3 a{2 * unit(rng) - 1, 2 * unit(rng), 2 * unit(rng) - 1};
-        tris.push_back({a, a + Vec3{0.03f, 0.01f, 0}, a + Vec3{0, 0.02f, 0.03f}});
-    }
-    const FlatScene flat = testing::make_flat(tris);
+    const FlatScene flat = testing::make_flat(floor_under_cluster(30000, 0.0f, rng));
     for (const float corner : {-1.0f, 0.0f}) {  // origins' x and z in [corner, corner + 1)
         std::vector<Ray> rays(12000);
         for (Ray& ray : rays) {
