@@ -591,9 +591,9 @@ private:
                         TaskScratch& scratch, std::size_t depth) {
         scratch.stats.max_depth = std::max(scratch.stats.max_depth, depth);
         KeyWindow::Owner owner(key_window_);
-        for (std::size_t begin = 0; begin < rays.size; begin += kSplitChunk) {
-            leaf(triangles, rays.part(begin, std::min(rays.size, begin + kSplitChunk)), scratch,
-                 owner.plain());
+        for (std::size_t c = 0; c < chunk_count(rays.size); ++c) {
+            const auto [begin, end] = chunk_range(c, rays.size);
+            leaf(triangles, rays.part(begin, end), scratch, owner.plain());
         }
     }
 
