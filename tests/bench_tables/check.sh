@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # scripts/bench-tables on a hand-made glint_bench JSON (fixture.json): every table line it
 # must print, with the ratios computed from the medians (a paired case without a round trip
-# is a run from before that counter). Two rows of the fixture must not reach the tables: a
-# mean that is not the median, after it (a reader keeping the last row would take it), and
-# an in-turn case, glint-vs-embree-refit/, whose name contains embree-refit/'s, before that
-# one (a reader matching anywhere in the name would take it).
+# is a run from before that counter), and a paired case's repetitions by spell (three, two
+# of them with a round trip over 200 ns). Two rows of the fixture must not reach the
+# tables: a mean that is not the median, after it (a reader keeping the last row would take
+# it), and an in-turn case, glint-vs-embree-refit/, whose name contains embree-refit/'s,
+# before that one (a reader matching anywhere in the name would take it).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 out="$("$here/../../scripts/bench-tables" "$here/fixture.json")"
@@ -20,6 +21,7 @@ expected=(
     "| machine-speedup/leaf/threads:2 | 54.0 ms | 27.0 ms | 2.00x | - |"
     "| embree-refit/dragon-room:1/reflect/threads:2 | 44.0 ms | 40.0 ms | 1.10x |"
     "A cache line from one CPU to the other and back (machine-transfer/): 125 ns"
+    "| dragon-room:1/diffuse/threads:2 | 1.840x (3) | 1.820x (2) | 1.950x (1) |"
 )
 status=0
 for line in "${expected[@]}"; do
