@@ -485,15 +485,11 @@ private:
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         if (sides.size() < chunks * words_per_chunk) sides.resize(chunks * words_per_chunk);
         ChunkCounts result{{}, std::vector<simd::SplitResult>(chunks)};
-        parallel_for_index(
-            chunks,
-            [&](std::size_t c) {
-                const auto [begin, end] = chunk_range(c, rays.size);
-                result.found[c] = kernels_.split_sides(
-                    rays, begin, end, starts_.floor, near_box, box_margin(near_box), far_box,
-                    box_margin(far_box), sides.data() + c * words_per_chunk);
-            },
-            1);
+        for_each_chunk(rays.size, [&](std::size_t c, std::size_t begin, std::size_t end) {
+            result.found[c] = kernels_.split_sides(
+                rays, begin, end, starts_.floor, near_box, box_margin(near_box), far_box,
+                box_margin(far_box), sides.data() + c * words_per_chunk);
+        });
         for (const simd::SplitResult& chunk : result.found) {
             result.total.near += chunk.near;
             result.total.far += chunk.far;
@@ -510,14 +506,10 @@ private:
         const std::size_t words_per_chunk = kSplitChunk / lanes_;
         std::vector<simd::SplitPlace> places(chunks);
         simd::place_chunks(counts.found, near_out, far_out, places);
-        parallel_for_index(
-            chunks,
-            [&](std::size_t c) {
-                const auto [begin, end] = chunk_range(c, rays.size);
-                kernels_.split_place(rays, begin, end, sides.data() + c * words_per_chunk,
-                                     places[c]);
-            },
-            1);
+        for_each_chunk(rays.size, [&](std::size_t c, std::size_t begin, std::size_t end) {
+            kernels_.split_place(rays, begin, end, sides.data() + c * words_per_chunk,
+                                 places[c]);
+        });
     }
 
     static std::size_t chunk_count(std::size_t rays) {
@@ -526,6 +518,15 @@ private:
     /// The rays [begin, end) of chunk c of a split of `rays` rays.
     static std::pair<std::size_t, std::size_t> chunk_range(std::size_t c, std::size_t rays) {
         return {c * kSplitChunk, std::min(rays, (c + 1) * kSplitChunk)};
+    }
+    /// body(c, begin, end) for every chunk c of `rays` rays, [begin, end) its rays, in
+    /// parallel: the chunks are fixed, whatever the thread count.
+    template <typename Body>
+    static void for_each_chunk(std::size_t rays, Body&& body) {
+        parallel_for_index(chunk_count(rays), [&](std::size_t c) {
+            const auto [begin, end] = chunk_range(c, rays);
+            body(c, begin, end);
+        }, 1);
     }
 
     /// Whether a node of this many rays and triangles is a leaf: the thesis's rule, or the
@@ -566,10 +567,9 @@ private:
 
     /// lower_tfar_to_keys in parallel chunks of kSplitChunk rays.
     void lower_tfar_to_keys_in_chunks(simd::RayStream rays) const {
-        parallel_for_index(chunk_count(rays.size), [&](std::size_t c) {
-            const auto [begin, end] = chunk_range(c, rays.size);
+        for_each_chunk(rays.size, [&](std::size_t, std::size_t begin, std::size_t end) {
             lower_tfar_to_keys(rays.part(begin, end));
-        }, 1);
+        });
     }
 
     /// Whether a child of `rays` rays and `triangles` triangles is a leaf that ends before its
@@ -601,13 +601,12 @@ private:
     /// every thread: each batch lowers its own rays' keys, with no lock.
     void leaf_on_every_thread(std::span<const Triangle> triangles, simd::RayStream rays,
                               std::size_t depth) {
-        parallel_for_index(chunk_count(rays.size), [&](std::size_t c) {
-            const auto [begin, end] = chunk_range(c, rays.size);
+        for_each_chunk(rays.size, [&](std::size_t, std::size_t begin, std::size_t end) {
             TaskScratch& batch_scratch = pool_.acquire(0, depth);
             batch_scratch.stats.max_depth = std::max(batch_scratch.stats.max_depth, depth);
             leaf(triangles, rays.part(begin, end), batch_scratch, /*plain_keys=*/true);
             pool_.release(batch_scratch);
-        }, 1);
+        });
     }
 
     /// `plain_keys`: whether no other task can write these rays' keys meanwhile.
