@@ -31,6 +31,7 @@ public:
 private:
     std::span<const Triangle> triangles_;
     const IntersectTriangle* intersect_;
+    const std::uint32_t* prims_;
     simd::RayStreamStorage storage_;
     simd::RayStream stream_;
 };

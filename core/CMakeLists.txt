@@ -9,6 +9,7 @@ add_library(glint_core
     src/dacrt_parallel.cpp
     src/dacrt_reference.cpp
     src/draw_ray.cpp
+    src/face_order.cpp
     src/flat_scene.cpp
     src/half.cpp
     src/image.cpp

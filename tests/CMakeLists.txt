@@ -13,6 +13,7 @@ add_dependencies(glint_test_support glint)
 # Tests that need nothing but the build.
 add_executable(glint_tests
     cli_test.cpp
+    face_order_test.cpp
     flat_scene_test.cpp
     frame_cpu_test.cpp
     intersect_test.cpp

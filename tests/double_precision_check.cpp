@@ -128,7 +128,8 @@ DoublePrecisionVerdict judge_in_double_precision(const FlatScene& flat, std::spa
                                                  std::span<const Hit> hits) {
     std::vector<Triangle64> tris;
     tris.reserve(flat.size());
-    for (const IntersectTriangle& t : flat.intersect) {
+    for (std::size_t id = 0; id < flat.size(); ++id) {  // by id, as hits name them
+        const IntersectTriangle& t = flat.intersect[flat.records[id]];
         tris.push_back({to_double(t.v0), to_double(t.e1), to_double(t.e2)});
     }
     DoublePrecisionVerdict verdict;

@@ -6,6 +6,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <utility>
@@ -13,6 +14,8 @@
 
 #include <Eigen/Geometry>
 
+#include "face_order.h"
+#include "glint/dacrt.h"
 #include "glint/flat_scene.h"
 #include "test_support.h"
 
@@ -71,12 +74,22 @@ bool same_bits(Vec3 a, Vec3 b) {
 }
 
 // Every id's records: full() is its instance's face transformed to world space, and the
-// per-frame records the tracer reads hold exactly full()'s bits.
-void expect_flattened(const Scene& scene, const FlatScene& flat) {
+// per-frame records the tracer reads hold exactly full()'s bits. The records of an
+// instance's triangles are its own range of records, in its mesh's spatial face order or in
+// id order, as `order` says.
+void expect_flattened(const Scene& scene, const FlatScene& flat,
+                      RecordOrder order = RecordOrder::spatial) {
     ASSERT_EQ(flat.size(), scene.triangle_count());
-    ASSERT_EQ(flat.triangles.size(), flat.size());
+    ASSERT_TRUE(flat.tables_agree());
     std::uint32_t id = 0;
     for (const Instance& inst : scene.instances) {
+        const Mesh& of = scene.meshes[inst.mesh];
+        std::vector<std::uint32_t> faces(of.faces.size());
+        std::iota(faces.begin(), faces.end(), 0u);
+        if (order == RecordOrder::spatial) faces = spatial_face_order(of);
+        for (std::size_t r = 0; r < faces.size(); ++r) {
+            ASSERT_EQ(flat.prims[id + r], id + faces[r]) << "record " << id + r;
+        }
         const Mesh& mesh = scene.meshes[inst.mesh];
         const Eigen::Affine3f m(inst.transform);
         const Eigen::Matrix3f normal_matrix = m.linear().inverse().transpose();
@@ -95,7 +108,10 @@ void expect_flattened(const Scene& scene, const FlatScene& flat) {
             EXPECT_EQ(t.material, inst.material);
             EXPECT_EQ(flat.material(id), inst.material);
 
-            const IntersectTriangle& hit = flat.intersect[id];
+            const std::uint32_t record = flat.records[id];
+            ASSERT_LT(record, flat.size());
+            EXPECT_EQ(flat.prims[record], id);
+            const IntersectTriangle& hit = flat.intersect[record];
             EXPECT_TRUE(same_bits(hit.v0, t.v0) && same_bits(hit.e1, t.e1) &&
                         same_bits(hit.e2, t.e2) && same_bits(hit.normal(), t.ng))
                 << "the leaves' record of triangle " << id;
@@ -106,9 +122,9 @@ void expect_flattened(const Scene& scene, const FlatScene& flat) {
                         same_bits(corners[2], t.v2));
             Aabb box;
             for (const Vec3& corner : v) box.extend(corner);
-            const Triangle& compact = flat.triangles[id];
-            const Triangle expected = flat.grid.triangle(v[0], v[1], v[2], id);
-            EXPECT_EQ(compact.id, id);
+            const Triangle& compact = flat.triangles[record];
+            const Triangle expected = flat.grid.triangle(v[0], v[1], v[2], record);
+            EXPECT_EQ(compact.id, record);
             EXPECT_TRUE(compact.lo == expected.lo && compact.hi == expected.hi);
             const Aabb world = flat.grid.world_box(compact.grid_box());
             EXPECT_TRUE(world.lo.x <= box.lo.x && world.lo.y <= box.lo.y &&
@@ -124,6 +140,25 @@ TEST(FlatScene, EachTriangleIsItsInstancesFaceInWorldSpace) {
     const Scene scene = instanced_scene();
     ASSERT_NO_THROW(validate(scene));
     expect_flattened(scene, testing::flat_of(scene));
+}
+
+// Either record order, and a change of order on the same FlatScene, lays the records out
+// anew; the trace's hits are the same.
+TEST(FlatScene, LaysOutRecordsInEitherOrder) {
+    const Scene scene = instanced_scene();
+    FlatScene flat;
+    std::vector<std::vector<Hit>> hits;
+    const std::vector<Ray> rays = testing::random_rays(2000, 5, 6.0f);
+    for (const RecordOrder order : {RecordOrder::spatial, RecordOrder::by_id,
+                                    RecordOrder::spatial}) {
+        flatten(scene, flat, order);
+        expect_flattened(scene, flat, order);
+        hits.emplace_back(rays.size());
+        trace_dacrt(flat, rays, hits.back());
+    }
+    EXPECT_NE(hits[0], std::vector<Hit>(rays.size())) << "some rays should hit";
+    EXPECT_TRUE(testing::hits_identical(hits[0], hits[1]));
+    EXPECT_TRUE(testing::hits_identical(hits[0], hits[2]));
 }
 
 TEST(FlatScene, FollowsMovedInstancesFrameAfterFrame) {

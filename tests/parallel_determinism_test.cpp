@@ -98,6 +98,42 @@ TEST_P(ParallelSoups, EqualsOracleForEveryThreadCount) {
     }
 }
 
+// Where a triangle's records lie changes no hit: the soups with their records in random
+// orders give the hits of the oracle on the records in id order, from the oracle, the
+// serial reference and the parallel tracer with every kernel set; the duplicated soup's
+// exact ties are still decided by triangle id.
+TEST_P(ParallelSoups, RecordOrderChangesNoHit) {
+    const FlatScene flat = testing::make_soup(GetParam(), 2000, 17);
+    const auto rays = testing::mixed_rays(flat, 6000, 23);
+    std::vector<Hit> expected(rays.size()), hits(rays.size());
+    trace_oracle(flat, rays, expected);
+    for (const std::uint64_t seed : {1u, 2u}) {
+        const FlatScene shuffled = testing::with_records_shuffled(flat, seed);
+        ASSERT_NE(shuffled.prims, flat.prims);
+        trace_oracle(shuffled, rays, hits);
+        EXPECT_TRUE(testing::hits_identical(expected, hits)) << "oracle, seed " << seed;
+        trace_dacrt_reference(shuffled, rays, hits);
+        EXPECT_TRUE(testing::hits_identical(expected, hits)) << "reference, seed " << seed;
+        for (const testing::KernelSet& set : testing::kernel_sets()) {
+            for (int threads : {1, 3}) {
+                EXPECT_TRUE(testing::hits_identical(
+                    expected, trace_in_arena(threads, shuffled, rays, DacrtOptions{}, set.kernels)))
+                    << set.name << ", " << threads << " threads, seed " << seed;
+            }
+        }
+    }
+}
+
+TEST(ParallelDacrt, RecordTablesOfOtherSizesAreRefused) {
+    FlatScene flat = testing::make_soup(SoupKind::uniform, 10, 1);
+    flat.prims.pop_back();
+    const std::vector<Ray> rays = testing::random_rays(4, 1);
+    std::vector<Hit> hits(rays.size());
+    EXPECT_THROW(trace_dacrt(flat, rays, hits), std::invalid_argument);
+    EXPECT_THROW(trace_dacrt_reference(flat, rays, hits), std::invalid_argument);
+    EXPECT_THROW(trace_oracle(flat, rays, hits), std::invalid_argument);
+}
+
 INSTANTIATE_TEST_SUITE_P(Soups, ParallelSoups,
                          ::testing::Values(SoupKind::uniform, SoupKind::clustered,
                                            SoupKind::huge_and_tiny, SoupKind::duplicated,

@@ -115,7 +115,9 @@ TEST(LoadRaysKernel, EveryIsaWritesTheRecordsAndKeysOfStoreRay) {
 }
 
 TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
-    const FlatScene flat = testing::make_soup(testing::SoupKind::uniform, 60, 9);
+    // Records in a random order: a winner's data is found through records.
+    const FlatScene flat =
+        testing::with_records_shuffled(testing::make_soup(testing::SoupKind::uniform, 60, 9), 9);
     const std::vector<testing::KernelSet> sets = testing::kernel_sets();
     for (const testing::KernelSet& set : sets) {
         const simd::FinishHitsKernel finish_hits = set.kernels.finish_hits;
@@ -134,7 +136,8 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
                     if (ray_is_traceable(r)) {
                         for (std::uint32_t id = 0; id < flat.intersect.size(); ++id) {
                             intersect_moller_trumbore(r.origin, r.direction, r.tnear,
-                                                      flat.intersect[id], id, best);
+                                                      flat.intersect[flat.records[id]], id,
+                                                      best);
                         }
                     }
                     expected[i] = best.is_hit() ? best : Hit{};
@@ -146,7 +149,7 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
 
                 std::vector<std::uint32_t> redo(end - begin);
                 EXPECT_EQ(finish_hits(rays, begin, end, keys.data(), flat.intersect.data(),
-                                      hits.data(), redo.data()),
+                                      flat.records.data(), hits.data(), redo.data()),
                           0u)
                     << "every winner is a hit of the whole test";
 
@@ -197,8 +200,8 @@ TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
         std::vector<Hit> hits(rays.size());
         std::vector<std::uint32_t> redo(rays.size());
         ASSERT_EQ(set.kernels.finish_hits(rays, 0, rays.size(), keys.data(),
-                                                 flat.intersect.data(), hits.data(),
-                                                 redo.data()),
+                                          flat.intersect.data(), flat.records.data(),
+                                          hits.data(), redo.data()),
                   1u)
             << set.name;
         EXPECT_EQ(redo[0], 1u) << set.name;

@@ -86,10 +86,10 @@ void expect_leaf_matches_scalar_test(simd::LeafKernel kernel, const FlatScene& f
         if (!traceable) continue;
         for (std::uint32_t id = 0; id < count; ++id) {
             moller_trumbore_candidate(rays[r].origin, rays[r].direction, rays[r].tnear,
-                                      flat.intersect[id], id, expected[r]);
+                                      flat.intersect[flat.records[id]], id, expected[r]);
         }
     }
-    kernel(stream, starts, flat.triangles, flat.intersect.data(),
+    kernel(stream, starts, flat.triangles, flat.intersect.data(), flat.prims.data(),
            {best_t.data(), best_prim.data()});
     for (std::size_t r = 0; r < ray_count; ++r) {
         const std::size_t at = ray_count - 1 - r;
@@ -137,9 +137,12 @@ TEST(LeafKernel, EveryIsaMatchesTheScalarTest) {
     const std::vector<testing::KernelSet> sets = testing::kernel_sets();
     for (const testing::KernelSet& set : sets) {
         for (std::size_t count : counts) {
-            FlatScene flat = testing::make_soup(testing::SoupKind::zero_area, count, count);
-            // An exact duplicate: the tie rule.
-            if (count > 2) flat.intersect[1] = flat.intersect[0];
+            // Records in a random order: the kernels must take each triangle's id from
+            // prims, not from where its record lies.
+            FlatScene flat = testing::with_records_shuffled(
+                testing::make_soup(testing::SoupKind::zero_area, count, count), count);
+            // An exact duplicate: the tie rule, by id.
+            if (count > 2) flat.intersect[flat.records[1]] = flat.intersect[flat.records[0]];
             for (std::size_t ray_count = 1; ray_count <= 40; ++ray_count) {
                 for (const bool one_start : {false, true}) {
                     for (const auto& [name, kernel] : leaf_kernels(set)) {

@@ -9,10 +9,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace glint::testing {
@@ -47,8 +49,30 @@ FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles) {
         const auto id = static_cast<std::uint32_t>(flat.intersect.size());
         flat.intersect.push_back(make_intersect_triangle(t[0], t[1], t[2]));
         flat.triangles.push_back(flat.grid.triangle(t[0], t[1], t[2], id));
+        flat.prims.push_back(id);
+        flat.records.push_back(id);
     }
     return flat;
+}
+
+FlatScene with_records_shuffled(const FlatScene& flat, std::uint64_t seed) {
+    std::vector<std::uint32_t> prims = flat.prims;
+    std::shuffle(prims.begin(), prims.end(), std::mt19937_64(seed));
+    FlatScene out;
+    out.grid = flat.grid;
+    out.materials = flat.materials;
+    out.triangles.resize(prims.size());
+    out.intersect.resize(prims.size());
+    out.prims = prims;
+    out.records.resize(prims.size());
+    for (std::size_t r = 0; r < prims.size(); ++r) {
+        const std::uint32_t from = flat.records[prims[r]];
+        out.triangles[r] = flat.triangles[from];
+        out.triangles[r].id = static_cast<std::uint32_t>(r);
+        out.intersect[r] = flat.intersect[from];
+        out.records[prims[r]] = static_cast<std::uint32_t>(r);
+    }
+    return out;
 }
 
 FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed) {
@@ -179,7 +203,8 @@ std::string describe(const Hit& h) {
 
 MovedCase moved_case(const FlatScene& flat, std::span<const Ray> rays, Vec3 offset, float scale) {
     std::vector<std::array<Vec3, 3>> tris;
-    for (const IntersectTriangle& t : flat.intersect) {
+    for (std::size_t id = 0; id < flat.size(); ++id) {  // by id: the hits keep their prims
+        const IntersectTriangle& t = flat.intersect[flat.records[id]];
         tris.push_back({t.v0 * scale + offset, (t.v0 + t.e1) * scale + offset,
                         (t.v0 + t.e2) * scale + offset});
     }

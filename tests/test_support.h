@@ -30,6 +30,11 @@ FlatScene make_soup(SoupKind kind, std::size_t count, std::uint64_t seed);
 /// behind it, it has no shading attributes (FlatScene::full throws).
 FlatScene make_flat(const std::vector<std::array<Vec3, 3>>& triangles);
 
+/// The same triangles with their records in a random order, reproducible from `seed`: the
+/// tracers must give the same hits whatever the order (FlatScene). Shading attributes are
+/// not kept (FlatScene::full throws).
+FlatScene with_records_shuffled(const FlatScene& flat, std::uint64_t seed);
+
 /// Rays with origins in [-2, 2]^3 and random directions (a few axis-aligned ones and a few
 /// with tnear/tfar limits mixed in), reproducible from `seed`.
 std::vector<Ray> random_rays(std::size_t count, std::uint64_t seed, float extent = 2.0f);

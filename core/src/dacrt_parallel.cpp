@@ -624,7 +624,7 @@ private:
         const simd::LeafKernel kernel = triangles_in_lanes(rays.size, triangles.size())
                                             ? kernels_.leaf_triangle_lanes
                                             : kernels_.leaf;
-        kernel(rays, starts_, triangles, scene_.intersect.data(), best);
+        kernel(rays, starts_, triangles, scene_.intersect.data(), scene_.prims.data(), best);
         const bool plain = one_thread_ || plain_keys;
         if (!plain) key_window_.wait_until_closed();
         // Min: keep the smaller (t, prim). Where another task may write the key meanwhile,
@@ -695,6 +695,9 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
                             DacrtWorkspace& workspace, const simd::Kernels& kernels) {
     if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
     if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
+    if (!scene.tables_agree()) {
+        throw std::invalid_argument("trace_dacrt: the scene's record tables differ in size");
+    }
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
     // The root's triangles and bounds first: the rays are counted against its centre.
@@ -745,8 +748,8 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     parallel_for_index(chunks, [&](std::size_t c) {
         const std::size_t begin = c * kChunk, end = std::min(rays.size(), (c + 1) * kChunk);
         redo_counts[c] = kernels.finish_hits(rays, begin, end, keys.data(),
-                                             scene.intersect.data(), hits.data(),
-                                             buffers.redo.data() + begin);
+                                             scene.intersect.data(), scene.records.data(),
+                                             hits.data(), buffers.redo.data() + begin);
     }, 1);
     std::vector<std::uint32_t> redo;  // in ray order, whatever the schedule
     for (std::size_t c = 0; c < chunks; ++c) {

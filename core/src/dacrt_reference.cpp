@@ -26,9 +26,10 @@ struct Recursion {
         for (std::uint32_t r : ray_ids) {
             const Ray& ray = rays[r];
             for (std::size_t i = tri_begin; i < tri_end; ++i) {
-                const std::uint32_t id = triangles[i].id;
+                const std::uint32_t record = triangles[i].id;
                 intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear,
-                                          scene.intersect[id], id, best[r]);
+                                          scene.intersect[record], scene.prims[record],
+                                          best[r]);
             }
         }
     }
@@ -102,6 +103,9 @@ DacrtStats trace_dacrt_reference(const FlatScene& scene, std::span<const Ray> ra
                                  std::span<Hit> hits, const DacrtOptions& options) {
     if (hits.size() != rays.size()) throw std::invalid_argument("trace_dacrt: size mismatch");
     if (rays.size() >= kMissPrim) throw std::invalid_argument("trace_dacrt: too many rays");
+    if (!scene.tables_agree()) {
+        throw std::invalid_argument("trace_dacrt: the scene's record tables differ in size");
+    }
 
     std::vector<RaySlab> slabs(rays.size());
     std::vector<std::uint32_t> ray_ids;

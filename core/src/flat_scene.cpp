@@ -1,12 +1,14 @@
 #include "glint/flat_scene.h"
 
 #include <algorithm>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <Eigen/LU>
 
+#include "face_order.h"
 #include "sse_vec3.h"
 #include "task_sync.h"
 
@@ -143,7 +145,7 @@ std::uint32_t FlatScene::material(std::uint32_t id) const {
     return instances[instance_of(id)].material;
 }
 
-void flatten(const Scene& scene, FlatScene& out) {
+void flatten(const Scene& scene, FlatScene& out, RecordOrder order) {
     // The records go into the storage of the frame before last, not over the last frame's,
     // which the tracer's threads have just read: where they ran on CPUs that share no cache
     // (this project's 2-CPU machines in their slow spells, it seems), a line written over
@@ -158,6 +160,30 @@ void flatten(const Scene& scene, FlatScene& out) {
     out.intersect.resize(count);
     out.materials = scene.materials;
     out.scene = &scene;
+
+    // Each mesh's face order, and where each triangle's record goes, unless the meshes and
+    // instances are those of the last call.
+    out.face_orders_.resize(scene.meshes.size());
+    bool orders_changed = false;
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+        const Mesh& mesh = scene.meshes[m];
+        FlatScene::FaceOrder& known = out.face_orders_[m];
+        if (known.faces != mesh.faces.data() || known.count != mesh.faces.size() ||
+            known.kind != order) {
+            known = {mesh.faces.data(), mesh.faces.size(), order, {}};
+            if (order == RecordOrder::spatial) {
+                known.order = spatial_face_order(mesh);
+            } else {
+                known.order.resize(mesh.faces.size());
+                std::iota(known.order.begin(), known.order.end(), 0u);
+            }
+            orders_changed = true;
+        }
+    }
+    std::vector<std::size_t> meshes(scene.instances.size());
+    for (std::size_t k = 0; k < meshes.size(); ++k) meshes[k] = scene.instances[k].mesh;
+    const bool layout_changed = orders_changed || meshes != out.laid_out_meshes_ ||
+                                out.prims.size() != count;
 
     // Where each instance's triangles and world-space vertices go, before any is written.
     out.instances.resize(scene.instances.size());
@@ -199,31 +225,53 @@ void flatten(const Scene& scene, FlatScene& out) {
     }
     out.grid = TriangleGrid::covering(box);
 
-    // Each face's two records. A face's corners lie anywhere in the mesh's vertices, so the
-    // loop asks for those of a face kFacesAhead on; and the corners stay in SSE registers
-    // from their loads to the stores (sse_vec3.h). With both, and box_of in SSE too, the
-    // full dragon flattened in 6.3 instead of 9.6 ms at one thread.
+    if (layout_changed) {
+        out.prims.resize(count);
+        out.records.resize(count);
+        for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+            const std::vector<std::uint32_t>& faces = out.face_orders_[meshes[k]].order;
+            const std::uint32_t base = out.instances[k].first_id;
+            for (std::size_t r = 0; r < faces.size(); ++r) {
+                const auto record = static_cast<std::uint32_t>(base + r);
+                out.prims[record] = base + faces[r];
+                out.records[base + faces[r]] = record;
+            }
+        }
+        out.laid_out_meshes_ = std::move(meshes);
+    }
+
+    // Each face's two records, record by record. A face's corners lie anywhere in the mesh's
+    // vertices, so the loop asks for those of the face kFacesAhead records on; and the
+    // corners stay in SSE registers from their loads to the stores (sse_vec3.h). With both,
+    // and box_of in SSE too, the full dragon flattened in 6.3 instead of 9.6 ms at one
+    // thread. In a spatial order the faces themselves are read out of their listed order,
+    // so the loop asks for the face twice as far on too: without that, flattening the full
+    // dragon took 12.1 ms instead of 6.2 (5.1 by id; a throwaway probe, one thread).
     constexpr std::size_t kFacesAhead = 24;
     IntersectTriangle* const intersect = out.intersect.data();
     Triangle* const triangles = out.triangles.data();
     const TriangleGrid grid = out.grid;
     for (std::size_t k = 0; k < scene.instances.size(); ++k) {
-        const std::vector<std::array<std::uint32_t, 3>>& faces =
-            scene.meshes[scene.instances[k].mesh].faces;
+        const std::size_t mesh = scene.instances[k].mesh;
+        const std::vector<std::array<std::uint32_t, 3>>& faces = scene.meshes[mesh].faces;
+        const std::uint32_t* face_at = out.face_orders_[mesh].order.data();
         const Vec3* positions = out.world_positions(k);
         const std::uint32_t base = out.instances[k].first_id;
-        parallel_for_index(faces.size(), [&](std::size_t f) {
-            if (f + kFacesAhead < faces.size()) {
-                for (const std::uint32_t v : faces[f + kFacesAhead]) {
+        parallel_for_index(faces.size(), [&](std::size_t r) {
+            if (r + 2 * kFacesAhead < faces.size()) {
+                __builtin_prefetch(&faces[face_at[r + 2 * kFacesAhead]]);
+            }
+            if (r + kFacesAhead < faces.size()) {
+                for (const std::uint32_t v : faces[face_at[r + kFacesAhead]]) {
                     __builtin_prefetch(positions + v);
                 }
             }
-            const auto& face = faces[f];
-            const auto id = static_cast<std::uint32_t>(base + f);
+            const auto& face = faces[face_at[r]];
+            const auto record = static_cast<std::uint32_t>(base + r);
             const __m128 v0 = sse::load(positions[face[0]]), v1 = sse::load(positions[face[1]]),
                          v2 = sse::load(positions[face[2]]);
-            store_intersect_triangle(intersect[id], v0, v1, v2);
-            triangles[id] = grid.triangle(v0, v1, v2, id);
+            store_intersect_triangle(intersect[record], v0, v1, v2);
+            triangles[record] = grid.triangle(v0, v1, v2, record);
         }, 4096);
     }
 }

@@ -100,26 +100,29 @@ inline SplitResult place_chunks(std::span<const SplitResult> found, RayStream ne
     return total;
 }
 
-/// The closest hit so far of each ray of a leaf, in stream order: t, and the triangle id as
-/// the bits of a float (kMissPrim for none). Arrays of at least rays.size + kMaxLanes.
+/// The closest hit so far of each ray of a leaf, in stream order: t, and the scene's
+/// triangle id (Hit::prim) as the bits of a float (kMissPrim for none). Arrays of at least
+/// rays.size + kMaxLanes.
 struct LeafBest {
     float* t;
     float* prim;
 };
 
 /// Tests every ray of `rays`, which start where `starts` says, against every triangle of
-/// `triangles` (their data read from `by_id` by triangle id) and lowers each ray's best
-/// (t, prim) under the tie rule of ray.h, with exactly the arithmetic of
+/// `triangles` (the FlatScene records that Triangle::id names: their data in `intersect`,
+/// their scene ids in `prims`) and lowers each ray's best (t, prim) under the tie rule of
+/// ray.h, with exactly the arithmetic of
 /// moller_trumbore_candidate: the caller checks each ray's winner's point
 /// (hit_point_near_triangle). Kernels::leaf puts the rays in the lanes and broadcasts each
 /// triangle; Kernels::leaf_triangle_lanes puts the triangles in the lanes and broadcasts each
 /// ray, which wastes fewer lanes where rays are few and triangles many. The results are the
 /// same, bit for bit.
 using LeafKernel = void (*)(const RayStream& rays, RayStarts starts,
-                            std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                            std::span<const Triangle> triangles,
+                            const IntersectTriangle* intersect, const std::uint32_t* prims,
                             LeafBest best);
 
-/// The leaf kernel copies its triangles' data, found by id, into an L1-resident buffer of
+/// The leaf kernel copies its triangles' data, found by record, into an L1-resident buffer of
 /// this many (6 KB, with their normals) before the rays' blocks test them. A leaf's
 /// triangles are contiguous, but their records are scattered: a loop that only copies keeps
 /// more of those reads in flight
@@ -145,13 +148,15 @@ using LoadRaysKernel = LoadedRays (*)(std::span<const Ray> rays, std::size_t beg
                                       std::size_t end, Vec3 centre, RayStream out,
                                       std::atomic<std::uint64_t>* keys);
 
-/// The hits of rays[begin, end) from their final keys: t, u and v of each winner with
-/// exactly the arithmetic of moller_trumbore_candidate, Hit{} for a miss. Returns how many
+/// The hits of rays[begin, end) from their final keys: t, u and v of each winner (its data
+/// in `intersect` at the record `records` gives for its scene id) with exactly the
+/// arithmetic of moller_trumbore_candidate, Hit{} for a miss. Returns how many
 /// winners name a point too far from their triangle to be a hit (hit_point_near_triangle),
 /// and writes their ray indices, in order, to `redo` (room for end - begin).
 using FinishHitsKernel = std::size_t (*)(std::span<const Ray> rays, std::size_t begin,
                                          std::size_t end, const std::atomic<std::uint64_t>* keys,
-                                         const IntersectTriangle* by_id, Hit* hits,
+                                         const IntersectTriangle* intersect,
+                                         const std::uint32_t* records, Hit* hits,
                                          std::uint32_t* redo);
 
 struct Kernels {

@@ -26,7 +26,7 @@ namespace glint::simd {
 inline constexpr std::size_t kLeafPrefetchAhead = 16;
 
 /// What a leaf's batch holds of a triangle: its record, its normal, computed once for all
-/// the rays of the leaf, and (in the layout with the triangles in the lanes) its id.
+/// the rays of the leaf, and its scene id (Hit::prim), which the tie rule compares.
 struct LeafField {
     enum : int { v0x, v0y, v0z, e1x, e1y, e1z, e2x, e2y, e2z, ngx, ngy, ngz, id, kCount };
 };
@@ -35,7 +35,7 @@ struct LeafField {
 /// Plain floats: Vec3's initializers made every leaf zero its 6 KB batch on the stack first
 /// (4.5% of the leaf's time on dragon-room:4's reflection rays).
 struct LeafTriangle {
-    float field[LeafField::id];
+    float field[LeafField::kCount];
 };
 
 /// The batch of the leaf with the triangles in the lanes: one array per field, so that one
@@ -47,10 +47,10 @@ struct LeafTriangleLanes {
 
 /// The fields of a triangle's batch entry, in LeafField order.
 inline std::array<float, LeafField::kCount> leaf_fields(const IntersectTriangle& tri,
-                                                       std::uint32_t id) {
+                                                       std::uint32_t prim) {
     const Vec3 ng = tri.normal();
     return {tri.v0.x, tri.v0.y, tri.v0.z, tri.e1.x, tri.e1.y, tri.e1.z, tri.e2.x,
-            tri.e2.y, tri.e2.z, ng.x,     ng.y,     ng.z,     std::bit_cast<float>(id)};
+            tri.e2.y, tri.e2.z, ng.x,     ng.y,     ng.z,     std::bit_cast<float>(prim)};
 }
 
 /// A triangle's 36 bytes lie in one cache line or straddle two.
@@ -115,11 +115,10 @@ inline bool test_pair_block(const V (&o)[3], const V (&d)[3], V near, TriangleFi
     return true;
 }
 
-// Every ray of `rays` against the triangles of one batch: batch[k] holds the data of
-// triangles[k].
+// Every ray of `rays` against the `count` triangles of one batch.
 template <typename V>
 void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle* batch,
-                     std::span<const Triangle> triangles, LeafBest best) {
+                     std::size_t count, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     constexpr unsigned kAllLanes = (1u << W) - 1;
     for (std::size_t base = 0; base < rays.size; base += W) {
@@ -130,11 +129,8 @@ void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle
         const V near = starts.by_id ? own_tnear<V>(rays, base, valid, starts.by_id)
                                     : V::broadcast(starts.floor);
         V best_t = V::load(best.t + base), best_prim = V::load(best.prim + base);
-        for (std::size_t k = 0; k < triangles.size(); ++k) {
-            const auto tri = [&](int f) {
-                return V::broadcast(f == LeafField::id ? std::bit_cast<float>(triangles[k].id)
-                                                       : batch[k].field[f]);
-            };
+        for (std::size_t k = 0; k < count; ++k) {
+            const auto tri = [&](int f) { return V::broadcast(batch[k].field[f]); };
             test_pair_block<V>(o, d, near, tri, valid, best_t, best_prim);
         }
         best_t.store(best.t + base);
@@ -145,17 +141,18 @@ void intersect_batch(const RayStream& rays, RayStarts starts, const LeafTriangle
 /// The leaf's triangles a batch of kLeafBatch at a time: store(k, fields) puts the fields of
 /// the batch's k-th triangle (leaf_fields) into the batch, then test(first, count) tests the
 /// batch of triangles[first, first + count). The copy prefetches kLeafPrefetchAhead
-/// triangles ahead.
+/// triangles ahead. A triangle's data and scene id are its record's (Triangle::id).
 template <typename Store, typename Test>
-void for_each_leaf_batch(std::span<const Triangle> triangles, const IntersectTriangle* by_id,
-                         Store store, Test test) {
+void for_each_leaf_batch(std::span<const Triangle> triangles, const IntersectTriangle* intersect,
+                         const std::uint32_t* prims, Store store, Test test) {
     for (std::size_t first = 0; first < triangles.size(); first += kLeafBatch) {
         const std::size_t count = std::min(kLeafBatch, triangles.size() - first);
         for (std::size_t k = first; k < first + count; ++k) {
             if (k + kLeafPrefetchAhead < triangles.size()) {
-                prefetch_for_leaf(by_id[triangles[k + kLeafPrefetchAhead].id]);
+                prefetch_for_leaf(intersect[triangles[k + kLeafPrefetchAhead].id]);
             }
-            store(k - first, leaf_fields(by_id[triangles[k].id], triangles[k].id));
+            const std::uint32_t record = triangles[k].id;
+            store(k - first, leaf_fields(intersect[record], prims[record]));
         }
         test(first, count);
     }
@@ -163,16 +160,17 @@ void for_each_leaf_batch(std::span<const Triangle> triangles, const IntersectTri
 
 template <typename V>
 void intersect_leaf_with(const RayStream& rays, RayStarts starts,
-                         std::span<const Triangle> triangles, const IntersectTriangle* by_id,
+                         std::span<const Triangle> triangles,
+                         const IntersectTriangle* intersect, const std::uint32_t* prims,
                          LeafBest best) {
     LeafTriangle batch[kLeafBatch];
     for_each_leaf_batch(
-        triangles, by_id,
+        triangles, intersect, prims,
         [&](std::size_t k, const auto& fields) {
-            std::copy_n(fields.begin(), LeafField::id, batch[k].field);
+            std::copy_n(fields.begin(), LeafField::kCount, batch[k].field);
         },
-        [&](std::size_t first, std::size_t count) {
-            intersect_batch<V>(rays, starts, batch, triangles.subspan(first, count), best);
+        [&](std::size_t, std::size_t count) {
+            intersect_batch<V>(rays, starts, batch, count, best);
         });
 }
 
@@ -222,11 +220,12 @@ void intersect_batch_triangle_lanes(const RayStream& rays, RayStarts starts,
 template <typename V>
 void intersect_leaf_triangle_lanes_with(const RayStream& rays, RayStarts starts,
                                         std::span<const Triangle> triangles,
-                                        const IntersectTriangle* by_id, LeafBest best) {
+                                        const IntersectTriangle* intersect,
+                                        const std::uint32_t* prims, LeafBest best) {
     constexpr std::size_t W = V::kWidth;
     LeafTriangleLanes batch;
     for_each_leaf_batch(
-        triangles, by_id,
+        triangles, intersect, prims,
         [&](std::size_t k, const auto& fields) {
             for (int f = 0; f < LeafField::kCount; ++f) batch.field[f][k] = fields[f];
         },

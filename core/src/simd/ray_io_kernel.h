@@ -143,7 +143,8 @@ auto hit_point_near_triangle_lanes(const V (&o)[3], const V (&d)[3], V t, const 
 template <typename V>
 std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
                              const std::atomic<std::uint64_t>* keys,
-                             const IntersectTriangle* by_id, Hit* hits, std::uint32_t* redo) {
+                             const IntersectTriangle* intersect, const std::uint32_t* records,
+                             Hit* hits, std::uint32_t* redo) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f);
     const float* triangle_lanes[W];
@@ -161,8 +162,8 @@ std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::
                     : kMissPrim;
             prims[lane] = prim;
             // A miss's lane computes on triangle 0 and is not stored.
-            triangle_lanes[lane] =
-                reinterpret_cast<const float*>(by_id + (prim == kMissPrim ? 0 : prim));
+            triangle_lanes[lane] = reinterpret_cast<const float*>(
+                intersect + (prim == kMissPrim ? 0 : records[prim]));
             any_hit = any_hit || prim != kMissPrim;
         }
         if (any_hit) {
