@@ -83,14 +83,13 @@ void expect_flattened(const Scene& scene, const FlatScene& flat,
     ASSERT_TRUE(flat.tables_agree());
     std::uint32_t id = 0;
     for (const Instance& inst : scene.instances) {
-        const Mesh& of = scene.meshes[inst.mesh];
-        std::vector<std::uint32_t> faces(of.faces.size());
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        std::vector<std::uint32_t> faces(mesh.faces.size());
         std::iota(faces.begin(), faces.end(), 0u);
-        if (order == RecordOrder::spatial) faces = spatial_face_order(of);
+        if (order == RecordOrder::spatial) faces = spatial_face_order(mesh);
         for (std::size_t r = 0; r < faces.size(); ++r) {
             ASSERT_EQ(flat.prims[id + r], id + faces[r]) << "record " << id + r;
         }
-        const Mesh& mesh = scene.meshes[inst.mesh];
         const Eigen::Affine3f m(inst.transform);
         const Eigen::Matrix3f normal_matrix = m.linear().inverse().transpose();
         for (const auto& face : mesh.faces) {
