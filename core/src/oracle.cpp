@@ -12,7 +12,9 @@ Hit trace_oracle_one(const FlatScene& scene, const Ray& ray) {
     Hit best;
     if (!ray_is_traceable(ray)) return best;
     best.t = ray.tfar;
-    // By triangle id, as plainly as it gets; the tie rule makes the order immaterial.
+    // By triangle id, each one's record found through `records`, where the tracers go by
+    // record and name it through `prims`: the tests' agreement checks the two tables
+    // against each other. The tie rule makes the order immaterial.
     const auto n = static_cast<std::uint32_t>(scene.size());
     for (std::uint32_t id = 0; id < n; ++id) {
         intersect_moller_trumbore(ray.origin, ray.direction, ray.tnear,
