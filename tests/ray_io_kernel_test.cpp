@@ -14,6 +14,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 #include "glint/moller_trumbore.h"
@@ -118,54 +119,63 @@ TEST(FinishHitsKernel, EveryIsaReproducesTheScalarTestsHit) {
     // Records in a random order: a winner's data is found through records.
     const FlatScene flat =
         testing::with_records_shuffled(testing::make_soup(testing::SoupKind::uniform, 60, 9), 9);
+    // Short runs for the tails, and long ones for the winners asked for ahead, which ends
+    // 8 blocks (up to 128 rays) before a run's end.
+    std::vector<std::size_t> counts(41);
+    std::iota(counts.begin(), counts.end(), std::size_t{0});
+    counts.insert(counts.end(), {150, 301});
     const std::vector<testing::KernelSet> sets = testing::kernel_sets();
     for (const testing::KernelSet& set : sets) {
-        const simd::FinishHitsKernel finish_hits = set.kernels.finish_hits;
-        std::size_t ray_count = 0, hit_count = 0;
-        for (std::size_t begin : {std::size_t{0}, std::size_t{5}}) {
-            for (std::size_t count = 0; count <= 40; ++count) {
-                const std::size_t end = begin + count;
-                const std::vector<Ray> rays =
-                    with_edge_cases(testing::aimed_rays(flat, end, 17 * count + begin));
-                std::vector<Hit> expected(end);
-                std::vector<std::atomic<std::uint64_t>> keys(end);
-                ray_count += count;
-                for (std::size_t i = 0; i < end; ++i) {
-                    const Ray& r = rays[i];
-                    Hit best{kMissPrim, r.tfar};
-                    if (ray_is_traceable(r)) {
-                        for (std::uint32_t id = 0; id < flat.intersect.size(); ++id) {
-                            intersect_moller_trumbore(r.origin, r.direction, r.tnear,
-                                                      flat.intersect[flat.records[id]], id,
-                                                      best);
+        for (const bool prefetch_winners : {false, true}) {
+            const simd::FinishHitsKernel finish_hits = set.kernels.finish_hits;
+            std::size_t ray_count = 0, hit_count = 0;
+            for (std::size_t begin : {std::size_t{0}, std::size_t{5}}) {
+                for (const std::size_t count : counts) {
+                    const std::size_t end = begin + count;
+                    const std::vector<Ray> rays =
+                        with_edge_cases(testing::aimed_rays(flat, end, 17 * count + begin));
+                    std::vector<Hit> expected(end);
+                    std::vector<std::atomic<std::uint64_t>> keys(end);
+                    ray_count += count;
+                    for (std::size_t i = 0; i < end; ++i) {
+                        const Ray& r = rays[i];
+                        Hit best{kMissPrim, r.tfar};
+                        if (ray_is_traceable(r)) {
+                            for (std::uint32_t id = 0; id < flat.intersect.size(); ++id) {
+                                intersect_moller_trumbore(r.origin, r.direction, r.tnear,
+                                                          flat.intersect[flat.records[id]], id,
+                                                          best);
+                            }
                         }
+                        expected[i] = best.is_hit() ? best : Hit{};
+                        keys[i] = best.is_hit() ? hit_key(best.t, best.prim)
+                                                : hit_key(kInfinity, kMissPrim);
+                        hit_count += i >= begin && best.is_hit() ? 1 : 0;
                     }
-                    expected[i] = best.is_hit() ? best : Hit{};
-                    keys[i] =
-                        best.is_hit() ? hit_key(best.t, best.prim) : hit_key(kInfinity, kMissPrim);
-                    hit_count += i >= begin && best.is_hit() ? 1 : 0;
-                }
-                std::vector<Hit> hits(end, Hit{7, 7.0f, 7.0f, 7.0f});
+                    std::vector<Hit> hits(end, Hit{7, 7.0f, 7.0f, 7.0f});
 
-                std::vector<std::uint32_t> redo(end - begin);
-                EXPECT_EQ(finish_hits(rays, begin, end, keys.data(), flat.intersect.data(),
-                                      flat.records.data(), hits.data(), redo.data()),
-                          0u)
-                    << "every winner is a hit of the whole test";
+                    std::vector<std::uint32_t> redo(end - begin);
+                    EXPECT_EQ(finish_hits(rays, begin, end, keys.data(), flat.intersect.data(),
+                                          flat.records.data(), hits.data(), redo.data(),
+                                          prefetch_winners),
+                              0u)
+                        << "every winner is a hit of the whole test";
 
-                const std::string where = set.name + ", rays [" +
-                                          std::to_string(begin) + ", " + std::to_string(end) + ")";
-                for (std::size_t i = 0; i < end; ++i) {
-                    const Hit want = i < begin ? Hit{7, 7.0f, 7.0f, 7.0f} : expected[i];
-                    ASSERT_EQ(hits[i].prim, want.prim) << where << ", ray " << i;
-                    ASSERT_EQ(bits(hits[i].t), bits(want.t)) << where << ", ray " << i;
-                    ASSERT_EQ(bits(hits[i].u), bits(want.u)) << where << ", ray " << i;
-                    ASSERT_EQ(bits(hits[i].v), bits(want.v)) << where << ", ray " << i;
+                    const std::string where =
+                        set.name + (prefetch_winners ? ", asking ahead" : "") + ", rays [" +
+                        std::to_string(begin) + ", " + std::to_string(end) + ")";
+                    for (std::size_t i = 0; i < end; ++i) {
+                        const Hit want = i < begin ? Hit{7, 7.0f, 7.0f, 7.0f} : expected[i];
+                        ASSERT_EQ(hits[i].prim, want.prim) << where << ", ray " << i;
+                        ASSERT_EQ(bits(hits[i].t), bits(want.t)) << where << ", ray " << i;
+                        ASSERT_EQ(bits(hits[i].u), bits(want.u)) << where << ", ray " << i;
+                        ASSERT_EQ(bits(hits[i].v), bits(want.v)) << where << ", ray " << i;
+                    }
                 }
             }
+            // Half the edge cases cannot hit; a quarter of all rays hitting leaves enough to test.
+            EXPECT_GT(hit_count, ray_count / 4) << set.name << ": too few rays hit to test";
         }
-        // Half the edge cases cannot hit; a quarter of all rays hitting leaves enough to test.
-        EXPECT_GT(hit_count, ray_count / 4) << set.name << ": too few rays hit to test";
     }
     EXPECT_GE(sets.size(), 2u);
 }
@@ -201,7 +211,7 @@ TEST(FinishHitsKernel, EveryIsaFlagsAWinnerWhosePointIsFarFromItsTriangle) {
         std::vector<std::uint32_t> redo(rays.size());
         ASSERT_EQ(set.kernels.finish_hits(rays, 0, rays.size(), keys.data(),
                                           flat.intersect.data(), flat.records.data(),
-                                          hits.data(), redo.data()),
+                                          hits.data(), redo.data(), false),
                   1u)
             << set.name;
         EXPECT_EQ(redo[0], 1u) << set.name;

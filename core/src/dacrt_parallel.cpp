@@ -743,13 +743,20 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     // lies far from its triangle (hit_point_near_triangle), and such a candidate may have
     // culled the real winner. Those rays are traced again with the whole test, by the
     // serial reference; a frame of ordinary scenes has none.
+    // The winners' tables are asked for ahead when they outgrow a CPU's 1 MB L2: on
+    // dragon-room:2 and the full dragon (7 and 31 MB of IntersectTriangle records) that made
+    // the frames 2-6% faster at one thread and at two; on dragon-room:4 (0.4 MB) its primary
+    // rays' frames 2-3% slower (docs/performance.md, "Winners asked for ahead").
+    constexpr std::size_t kPrefetchWinnersFrom = std::size_t{1} << 15;  // triangles: 1.2 MB
+    const bool prefetch_winners = scene.size() >= kPrefetchWinnersFrom;
     if (buffers.redo.size() < rays.size()) buffers.redo.resize(rays.size());
     std::vector<std::size_t> redo_counts(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {
         const std::size_t begin = c * kChunk, end = std::min(rays.size(), (c + 1) * kChunk);
         redo_counts[c] = kernels.finish_hits(rays, begin, end, keys.data(),
                                              scene.intersect.data(), scene.records.data(),
-                                             hits.data(), buffers.redo.data() + begin);
+                                             hits.data(), buffers.redo.data() + begin,
+                                             prefetch_winners);
     }, 1);
     std::vector<std::uint32_t> redo;  // in ray order, whatever the schedule
     for (std::size_t c = 0; c < chunks; ++c) {

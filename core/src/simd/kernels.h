@@ -153,11 +153,14 @@ using LoadRaysKernel = LoadedRays (*)(std::span<const Ray> rays, std::size_t beg
 /// arithmetic of moller_trumbore_candidate, Hit{} for a miss. Returns how many
 /// winners name a point too far from their triangle to be a hit (hit_point_near_triangle),
 /// and writes their ray indices, in order, to `redo` (room for end - begin).
+/// `prefetch_winners`: whether to ask for each winner's record entry and triangle blocks
+/// ahead (ray_io_kernel.h), which pays where those tables outgrow a CPU's own cache and costs
+/// where they fit in it; it changes no result.
 using FinishHitsKernel = std::size_t (*)(std::span<const Ray> rays, std::size_t begin,
                                          std::size_t end, const std::atomic<std::uint64_t>* keys,
                                          const IntersectTriangle* intersect,
                                          const std::uint32_t* records, Hit* hits,
-                                         std::uint32_t* redo);
+                                         std::uint32_t* redo, bool prefetch_winners);
 
 struct Kernels {
     /// The vector width the ray kernels below were written for (V::kWidth): the lanes a

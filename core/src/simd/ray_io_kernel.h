@@ -140,11 +140,43 @@ auto hit_point_near_triangle_lanes(const V (&o)[3], const V (&d)[3], V t, const 
     return near;
 }
 
+/// Asks, in two steps, for what finish_hits reads of each winner: the record-table entry of
+/// the winners of the block kRecordsAhead rays on, and the IntersectTriangle of those of the
+/// block kTrianglesAhead rays on, whose entries the first step asked for earlier. A winner's
+/// triangle is found through two dependent loads from tables of megabytes, in the order of
+/// the rays, not of the triangles: without this the pass waited on each block's misses in
+/// turn, and took 19 ns a ray of the full dragon's reflection rays at one thread, about 1.5
+/// ms a frame (docs/performance.md, "Winners asked for ahead").
+template <int W>
+void prefetch_winners_ahead(const std::atomic<std::uint64_t>* keys, std::size_t base,
+                            std::size_t end, const IntersectTriangle* intersect,
+                            const std::uint32_t* records) {
+    constexpr std::size_t kRecordsAhead = 8 * W, kTrianglesAhead = 4 * W;
+    const auto winner = [&](std::size_t ray) {
+        return prim_of_key(keys[ray].load(std::memory_order_relaxed));
+    };
+    if (base + kRecordsAhead + W <= end) {
+        for (std::size_t lane = 0; lane < W; ++lane) {
+            const std::uint32_t prim = winner(base + kRecordsAhead + lane);
+            if (prim != kMissPrim) __builtin_prefetch(records + prim);
+        }
+    }
+    if (base + kTrianglesAhead + W <= end) {
+        for (std::size_t lane = 0; lane < W; ++lane) {
+            const std::uint32_t prim = winner(base + kTrianglesAhead + lane);
+            if (prim == kMissPrim) continue;
+            const char* triangle = reinterpret_cast<const char*>(intersect + records[prim]);
+            __builtin_prefetch(triangle);
+            __builtin_prefetch(triangle + sizeof(IntersectTriangle) - 1);  // it may span two
+        }
+    }
+}
+
 template <typename V>
 std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::size_t end,
                              const std::atomic<std::uint64_t>* keys,
                              const IntersectTriangle* intersect, const std::uint32_t* records,
-                             Hit* hits, std::uint32_t* redo) {
+                             Hit* hits, std::uint32_t* redo, bool prefetch_winners) {
     constexpr int W = V::kWidth;
     const V zero = V::broadcast(0.0f);
     const float* triangle_lanes[W];
@@ -153,6 +185,7 @@ std::size_t finish_hits_with(std::span<const Ray> rays, std::size_t begin, std::
     std::size_t redo_count = 0;
     for (std::size_t base = begin; base < end; base += W) {
         const std::size_t count = std::min<std::size_t>(W, end - base);
+        if (prefetch_winners) prefetch_winners_ahead<W>(keys, base, end, intersect, records);
         bool any_hit = false;
         unsigned near_bits = 0;  // the lanes whose winner's point is near its triangle
         for (int lane = 0; lane < W; ++lane) {
