@@ -31,6 +31,7 @@ add_executable(glint_tests
     triangle_bins_test.cpp
     triangle_grid_test.cpp
     side_split_test.cpp
+    triangle_splitter_test.cpp
 )
 target_link_libraries(glint_tests PRIVATE glint_test_support glint::flags GTest::gtest_main)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

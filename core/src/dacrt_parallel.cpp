@@ -247,7 +247,8 @@ public:
           starts_(starts),
           lanes_(kernels.lanes),
           keys_(keys),
-          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles),
+          splitter_(buffers.triangles[0], buffers.triangles[1], options, kernels_.triangles,
+                    scene.triangles),
           pool_(buffers.scratch),
           stripes_(buffers.stripes),
           one_thread_(task_threads() == 1) {}
@@ -272,7 +273,8 @@ public:
         const std::size_t tri_count = tri_end - tri_begin;
         if (rays.size == 0 || tri_count == 0) return;
         if (is_leaf(rays.size, tri_count)) {
-            leaf(splitter_.range(array, tri_begin, tri_end), rays, scratch, /*plain_keys=*/false);
+            leaf(splitter_.leaf_range(array, tri_begin, tri_end), rays, scratch,
+                 /*plain_keys=*/false);
             return;
         }
 
@@ -398,13 +400,13 @@ public:
             if (near_short || far_short) {
                 ++stats.leaves_on_every_thread;
                 if (near_short) {
-                    leaf_on_every_thread(splitter_.range(split.array, near_begin, near_end),
+                    leaf_on_every_thread(splitter_.leaf_range(split.array, near_begin, near_end),
                                          near_rays.first(filtered.near.count), depth + 1);
                     // As in a serial node, the near child's hits cull the far child's copy.
                     lower_tfar_to_keys_in_chunks(far_rays.first(filtered.far.count));
                     far_child(far_rays, filtered.far, far_scratch, true, true, share);
                 } else {
-                    leaf_on_every_thread(splitter_.range(split.array, far_begin, far_end),
+                    leaf_on_every_thread(splitter_.leaf_range(split.array, far_begin, far_end),
                                          far_rays.first(filtered.far.count), depth + 1);
                     near_child(near_rays, filtered.near, scratch, true, true, share);
                 }
@@ -441,7 +443,7 @@ public:
         fork_join(
             [&] {
                 if (near_in_window) {
-                    leaf_in_window(splitter_.range(split.array, near_begin, near_end),
+                    leaf_in_window(splitter_.leaf_range(split.array, near_begin, near_end),
                                    near_rays.first(filtered.near.count), scratch, depth + 1);
                 } else {
                     near_child(near_rays, filtered.near, scratch, true, false, near_share);
@@ -453,7 +455,7 @@ public:
                     lower_tfar_to_keys(far_rays.first(filtered.far.count));
                 }
                 if (far_in_window) {
-                    leaf_in_window(splitter_.range(split.array, far_begin, far_end),
+                    leaf_in_window(splitter_.leaf_range(split.array, far_begin, far_end),
                                    far_rays.first(filtered.far.count), far_scratch, depth + 1);
                 } else {
                     far_child(far_rays, filtered.far, far_scratch, true, false, far_share);
@@ -700,9 +702,10 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     }
     DacrtWorkspace::Buffers& buffers = *workspace.buffers_;
 
-    // The root's triangles and bounds first: the rays are counted against its centre.
-    const NodeBounds root_bounds =
-        copy_with_bounds(scene.triangles, buffers.triangles[0], kernels.triangles);
+    // The root's bounds first: the rays are counted against its centre. The root is the
+    // scene's triangles where they are (TriangleSplitter::kSource): its split writes them
+    // into the splitter's arrays, not a copy made first.
+    const NodeBounds root_bounds = bounds_in_chunks(scene.triangles, kernels.triangles);
     const Vec3 root_centre = simd::ordering_centre(scene.grid.world_box(root_bounds.box));
 
     // One key and one record per ray, written in parallel chunks, each of which also counts
@@ -729,14 +732,16 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
     ParallelDacrt tracer(
         scene, options, kernels,
         simd::RayStarts::of(rays, loaded.least_tnear, loaded.greatest_tnear), keys, buffers);
+    buffers.triangles[0].resize(scene.triangles.size());
     buffers.triangles[1].resize(scene.triangles.size());
 
     buffers.scratch.reset_stats();
     TaskScratch& root = buffers.scratch.root();
     root.task_rays = rays.size();
     root.copies_held = 0;
-    tracer.recurse(0, scene.triangles.size(), 0, root_bounds, records, loaded.below_centre, 0, root,
-                   true, true, static_cast<std::size_t>(std::max(task_threads(), 1)));
+    tracer.recurse(0, scene.triangles.size(), TriangleSplitter::kSource, root_bounds, records,
+                   loaded.below_centre, 0, root, true, true,
+                   static_cast<std::size_t>(std::max(task_threads(), 1)));
 
     // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that
     // are no hits: the leaves test moller_trumbore_candidate, which keeps a t whose point

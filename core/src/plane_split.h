@@ -19,6 +19,7 @@
 #include <cstring>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "glint/triangle.h"
@@ -128,18 +129,20 @@ void scan_right(std::span<const Triangle> tris, std::size_t begin, std::size_t e
     out.sides = {end - begin - out.right_count, bounds[0], bounds[1]};
 }
 
-/// Moves the triangles that a scan picks to the end of `tris`, in place, when there are
-/// between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
-/// triangle (in parallel chunks when there are many) and only the moved ones are written:
-/// isolating a node's few large triangles this way costs a read of the node, where a split
-/// would write all of it to move a handful. The moves depend on the chunks' findings in
-/// chunk order only, so the result is the same for any thread count. Nothing is moved, and
-/// nothing returned, when none or too many go right. scan(begin, end, max_right, out) scans
-/// tris[begin, end) into a fresh RightScan.
+/// What split_off_in_place_by finds before it moves anything: both sides' bounds and how
+/// many stay left, and the index of each triangle that goes right, ascending.
+struct SplitOff {
+    SideSplit sides;
+    std::vector<std::size_t> right;
+};
+
+/// Scans n triangles for those that go right (in parallel chunks when there are many) and
+/// returns what split_off_in_place_by would do with them, reading them only: nothing when
+/// none or more than `max_right` go right. scan(begin, end, max_right, out) scans triangles
+/// [begin, end) into a fresh RightScan. The result depends on the chunks' findings in chunk
+/// order only, so it is the same for any thread count.
 template <typename Scan>
-std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::size_t max_right,
-                                               const Scan& scan) {
-    const std::size_t n = tris.size();
+std::optional<SplitOff> find_split_off(std::size_t n, std::size_t max_right, const Scan& scan) {
     const std::size_t chunks = std::max<std::size_t>(triangle_chunks(n), 1);
     std::vector<RightScan> scans(chunks);
     if (chunks == 1) {
@@ -153,31 +156,54 @@ std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::si
             },
             1);
     }
-    SideSplit split{0, {}, {}};
-    for (const RightScan& s : scans) split.left_count += s.sides.left_count;
-    const std::size_t right_count = n - split.left_count;
+    SplitOff found{{0, {}, {}}, {}};
+    for (const RightScan& s : scans) found.sides.left_count += s.sides.left_count;
+    const std::size_t right_count = n - found.sides.left_count;
     if (right_count == 0 || right_count > max_right) return std::nullopt;
-    std::vector<std::size_t> right;  // ascending, since the chunks are in order
     for (const RightScan& s : scans) {
-        split.left.extend(s.sides.left);
-        split.right.extend(s.sides.right);
-        right.insert(right.end(), s.right.begin(), s.right.end());
+        found.sides.left.extend(s.sides.left);
+        found.sides.right.extend(s.sides.right);
+        found.right.insert(found.right.end(), s.right.begin(), s.right.end());
     }
+    return found;
+}
 
-    // Those already in the last right_count slots stay; each of the others trades places,
-    // in order, with a left one of those slots.
+/// The places that trade triangles to carry out a SplitOff of n triangles: those already in
+/// the last slots (right.size() of them) stay; each other slot there trades, in order, with
+/// a triangle that goes right from before them. The pairs share no place.
+inline std::vector<std::pair<std::size_t, std::size_t>> split_off_trades(const SplitOff& found,
+                                                                         std::size_t n) {
+    const std::vector<std::size_t>& right = found.right;
+    const std::size_t left_count = found.sides.left_count;
+    std::vector<std::pair<std::size_t, std::size_t>> trades;
     std::size_t mover = 0, settled = 0;
-    const std::size_t first_settled =
-        static_cast<std::size_t>(std::lower_bound(right.begin(), right.end(), split.left_count) -
-                                 right.begin());
-    for (std::size_t slot = split.left_count; slot < n; ++slot) {
+    const std::size_t first_settled = static_cast<std::size_t>(
+        std::lower_bound(right.begin(), right.end(), left_count) - right.begin());
+    for (std::size_t slot = left_count; slot < n; ++slot) {
         if (first_settled + settled < right.size() && right[first_settled + settled] == slot) {
             ++settled;
             continue;
         }
-        std::swap(tris[slot], tris[right[mover++]]);
+        trades.emplace_back(slot, right[mover++]);
     }
-    return split;
+    return trades;
+}
+
+/// Moves the triangles that a scan picks to the end of `tris`, in place, when there are
+/// between 1 and `max_right` of them, and finds both sides' bounds. One pass reads every
+/// triangle (in parallel chunks when there are many) and only the moved ones are written:
+/// isolating a node's few large triangles this way costs a read of the node, where a split
+/// would write all of it to move a handful. Nothing is moved, and nothing returned, when
+/// none or too many go right (find_split_off, split_off_trades).
+template <typename Scan>
+std::optional<SideSplit> split_off_in_place_by(std::span<Triangle> tris, std::size_t max_right,
+                                               const Scan& scan) {
+    const std::optional<SplitOff> found = find_split_off(tris.size(), max_right, scan);
+    if (!found) return std::nullopt;
+    for (const auto& [slot, from] : split_off_trades(*found, tris.size())) {
+        std::swap(tris[slot], tris[from]);
+    }
+    return found->sides;
 }
 
 /// Writes tris[begin, end) to `out`: those that go left from out[left] up, in their order,
@@ -325,6 +351,17 @@ inline std::optional<SideSplit> split_off_large(std::span<Triangle> tris,
         [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
             kernels.scan_large(std::span<const Triangle>(tris).subspan(begin, end - begin),
                                begin, is_large, max, out);
+        });
+}
+
+/// What split_off_large would do with `tris`, found without writing them.
+inline std::optional<SplitOff> find_large(std::span<const Triangle> tris,
+                                          const LargeTest& is_large, std::size_t max_right,
+                                          const TriangleKernels& kernels) {
+    return find_split_off(
+        tris.size(), max_right,
+        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
+            kernels.scan_large(tris.subspan(begin, end - begin), begin, is_large, max, out);
         });
 }
 
