@@ -17,30 +17,8 @@
 
 namespace glint {
 
-/// Copies `from` into `to` and returns bounds_of(to) (by the kernels' bounds), in parallel
-/// chunks: a root in array 0 for a TriangleSplitter without a source (the tracer's root is
-/// read where it is, TriangleSplitter::kSource).
-inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to,
-                                   const TriangleKernels& kernels = kBaselineTriangleKernels) {
-    to.resize(from.size());
-    const std::size_t chunks = triangle_chunks(from.size());
-    std::vector<NodeBounds> partial(chunks);
-    parallel_for_index(
-        chunks,
-        [&](std::size_t c) {
-            const TriangleChunk chunk = triangle_chunk(c, from.size());
-            const std::size_t n = chunk.end - chunk.begin;
-            std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(chunk.begin), n,
-                        to.begin() + static_cast<std::ptrdiff_t>(chunk.begin));
-            partial[c] = kernels.bounds(std::span(to).subspan(chunk.begin, n));
-        },
-        1);
-    NodeBounds bounds;
-    for (const NodeBounds& b : partial) bounds.extend(b);
-    return bounds;
-}
-
-/// bounds_of(from) (by the kernels' bounds), in parallel chunks, reading them only.
+/// bounds_of(from) (by the kernels' bounds), in parallel chunks, reading them only: the
+/// tracer's root, which it splits where it is (TriangleSplitter::kSource).
 inline NodeBounds bounds_in_chunks(std::span<const Triangle> from,
                                    const TriangleKernels& kernels = kBaselineTriangleKernels) {
     const std::size_t chunks = triangle_chunks(from.size());
@@ -55,6 +33,14 @@ inline NodeBounds bounds_in_chunks(std::span<const Triangle> from,
     NodeBounds bounds;
     for (const NodeBounds& b : partial) bounds.extend(b);
     return bounds;
+}
+
+/// Copies `from` into `to` and returns its bounds: a root in array 0, for a
+/// TriangleSplitter without a source (the triangle-pass benchmark's).
+inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<Triangle>& to,
+                                   const TriangleKernels& kernels = kBaselineTriangleKernels) {
+    to.assign(from.begin(), from.end());
+    return bounds_in_chunks(to, kernels);
 }
 
 /// Splits ranges of two triangle arrays of the same size. A node's triangles are the range
