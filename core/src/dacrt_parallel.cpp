@@ -743,17 +743,18 @@ DacrtStats trace_dacrt_with(const FlatScene& scene, std::span<const Ray> rays,
                    loaded.below_centre, 0, root, true, true,
                    static_cast<std::size_t>(std::max(task_threads(), 1)));
 
+    // The winners' tables are asked for ahead where they outgrow a CPU's 1 MB L2: on
+    // dragon-room:2 and the full dragon (7 and 31 MB of IntersectTriangle records) that made
+    // the traces 2-6% faster at one thread and at two, on dragon-room:4 (0.4 MB) its primary
+    // rays' traces 2-3% slower (docs/performance.md, "Winners asked for ahead").
+    constexpr std::size_t kPrefetchWinnersFrom = std::size_t{1} << 15;  // triangles: 1.2 MB
+    const bool prefetch_winners = scene.size() >= kPrefetchWinnersFrom;
+
     // Reproduce t, u, v of each winner with the same arithmetic, and find the winners that
     // are no hits: the leaves test moller_trumbore_candidate, which keeps a t whose point
     // lies far from its triangle (hit_point_near_triangle), and such a candidate may have
     // culled the real winner. Those rays are traced again with the whole test, by the
     // serial reference; a frame of ordinary scenes has none.
-    // The winners' tables are asked for ahead when they outgrow a CPU's 1 MB L2: on
-    // dragon-room:2 and the full dragon (7 and 31 MB of IntersectTriangle records) that made
-    // the frames 2-6% faster at one thread and at two; on dragon-room:4 (0.4 MB) its primary
-    // rays' frames 2-3% slower (docs/performance.md, "Winners asked for ahead").
-    constexpr std::size_t kPrefetchWinnersFrom = std::size_t{1} << 15;  // triangles: 1.2 MB
-    const bool prefetch_winners = scene.size() >= kPrefetchWinnersFrom;
     if (buffers.redo.size() < rays.size()) buffers.redo.resize(rays.size());
     std::vector<std::size_t> redo_counts(chunks);
     parallel_for_index(chunks, [&](std::size_t c) {

@@ -56,8 +56,9 @@ inline NodeBounds copy_with_bounds(std::span<const Triangle> from, std::vector<T
 /// array 0, and the root's large triangles are split off by a list of the trades that
 /// split_off_large would make (kPatched: the root's triangles with those trades made, read
 /// through the list), whose children's midpoint splits place them into array 0 in turn.
-/// Any other split of such a node first copies it into array 0 (materialize). Every array
-/// then holds what a copy of the root into array 0 would have led to, bit for bit.
+/// Any other split of such a node first copies it into array 0 (materialize). Each node
+/// then holds, bit for bit, the triangles that a copy of the root into array 0 would have
+/// given it, in their order (below a split placed from the root, in the other array).
 class TriangleSplitter {
 public:
     static constexpr int kSource = 2, kPatched = 3;
