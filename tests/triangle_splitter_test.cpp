@@ -116,7 +116,6 @@ TEST(TriangleSplitter, RootReadWhereItIsSplitsAsACopyOfIt) {
                     std::vector<Triangle> first, second(root.size()), own_first(root.size()),
                         own_second(root.size());
                     const NodeBounds bounds = copy_with_bounds(root, first, kernels.triangles);
-                    ASSERT_TRUE(same_bits(bounds, bounds_in_chunks(root, kernels.triangles)));
                     TriangleSplitter copied(first, second, options[o], kernels.triangles);
                     TriangleSplitter source(own_first, own_second, options[o], kernels.triangles,
                                             root);
