@@ -342,27 +342,27 @@ inline SideSplit split_by_plane(std::span<const Triangle> tris, Triangle* out,
         in_parallel);
 }
 
+/// The kernels' scan_large of `tris` by a LargeTest, as find_split_off scans.
+inline auto large_scan(std::span<const Triangle> tris, const LargeTest& is_large,
+                       const TriangleKernels& kernels) {
+    return [tris, &is_large, &kernels](std::size_t begin, std::size_t end, std::size_t max,
+                                       RightScan& out) {
+        kernels.scan_large(tris.subspan(begin, end - begin), begin, is_large, max, out);
+    };
+}
+
 /// split_off_in_place_by a LargeTest, with the kernels' scan.
 inline std::optional<SideSplit> split_off_large(std::span<Triangle> tris,
                                                 const LargeTest& is_large, std::size_t max_right,
                                                 const TriangleKernels& kernels) {
-    return split_off_in_place_by(
-        tris, max_right,
-        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
-            kernels.scan_large(std::span<const Triangle>(tris).subspan(begin, end - begin),
-                               begin, is_large, max, out);
-        });
+    return split_off_in_place_by(tris, max_right, large_scan(tris, is_large, kernels));
 }
 
 /// What split_off_large would do with `tris`, found without writing them.
 inline std::optional<SplitOff> find_large(std::span<const Triangle> tris,
                                           const LargeTest& is_large, std::size_t max_right,
                                           const TriangleKernels& kernels) {
-    return find_split_off(
-        tris.size(), max_right,
-        [&](std::size_t begin, std::size_t end, std::size_t max, RightScan& out) {
-            kernels.scan_large(tris.subspan(begin, end - begin), begin, is_large, max, out);
-        });
+    return find_split_off(tris.size(), max_right, large_scan(tris, is_large, kernels));
 }
 
 }  // namespace glint
